@@ -1,0 +1,60 @@
+//! Generates raw bindings to Debian's MuJoCo 2.2.2 and builds the C shim that
+//! turns `mju_error` into a recoverable error (see `src/mujoco/shim.c`).
+
+use std::path::{Path, PathBuf};
+
+const HEADER_DIR: &str = "/usr/include/mujoco";
+
+fn main() {
+    let include = std::env::var("MUJOCO_INCLUDE_DIR").unwrap_or_else(|_| HEADER_DIR.to_owned());
+    let header = Path::new(&include).join("mujoco.h");
+    println!("cargo:rerun-if-env-changed=MUJOCO_INCLUDE_DIR");
+    println!("cargo:rerun-if-changed=src/mujoco/shim.c");
+    println!("cargo:rerun-if-changed=src/mujoco/shim.h");
+    if !header.exists() {
+        eprintln!(
+            "error: MuJoCo headers not found at {}: install the Debian package `libmujoco-dev` (apt-get install libmujoco-dev)",
+            header.display()
+        );
+        std::process::exit(1);
+    }
+    let include_parent = Path::new(&include)
+        .parent()
+        .unwrap_or(Path::new("/usr/include"))
+        .to_path_buf();
+
+    cc::Build::new()
+        .file("src/mujoco/shim.c")
+        .include(&include_parent)
+        .flag_if_supported("-std=c11")
+        .warnings(true)
+        .compile("beerpong_shim");
+    println!("cargo:rustc-link-lib=dylib=mujoco");
+
+    let bindings = bindgen::Builder::default()
+        .header("src/mujoco/shim.h")
+        .clang_arg(format!("-I{}", include_parent.display()))
+        .allowlist_function("mj_.*")
+        .allowlist_function("mju_.*")
+        .allowlist_function("mjv_.*")
+        .allowlist_function("mjr_.*")
+        .allowlist_function("bp_.*")
+        .allowlist_type("mj.*")
+        .allowlist_var("mj.*")
+        .derive_default(true)
+        .layout_tests(false)
+        .generate_comments(false)
+        .parse_callbacks(Box::new(bindgen::CargoCallbacks::new()))
+        .generate()
+        .unwrap_or_else(|e| {
+            eprintln!(
+                "error: bindgen failed on {}: {e} (is `libclang-dev` installed?)",
+                header.display()
+            );
+            std::process::exit(1);
+        });
+    let out = PathBuf::from(std::env::var("OUT_DIR").expect("cargo sets OUT_DIR"));
+    bindings
+        .write_to_file(out.join("mujoco_sys.rs"))
+        .expect("write bindings to OUT_DIR");
+}

@@ -1,0 +1,48 @@
+<!-- Shared settings: compiler, physics options, visual settings, defaults. -->
+<mujoco>
+  <compiler angle="radian" autolimits="true" inertiafromgeom="auto"/>
+  <!-- RK4 integrates free flight exactly under constant gravity; air as at
+       sea level (ISO 2533: 1.2 kg/m^3, 1.8e-5 Pa s). -->
+  <option timestep="0.001" integrator="RK4" gravity="0 0 -9.81"
+          density="1.2" viscosity="1.8e-5" cone="elliptic" impratio="1"/>
+  <size nconmax="200" njmax="600"/>
+  <visual>
+    <global offwidth="1280" offheight="960" fovy="45"/>
+    <quality shadowsize="4096" offsamples="4"/>
+    <map znear="0.01" zfar="20"/>
+    <headlight ambient="0.35 0.35 0.35" diffuse="0.45 0.45 0.45" specular="0.05 0.05 0.05"/>
+  </visual>
+  <default>
+    <!-- Collision masks: static scene (1,1); robot (2,0) touches only balls;
+         a free ball (1,3) touches everything; a held ball is switched to (1,1)
+         so the hand that holds it cannot push it. -->
+    <default class="scene">
+      <geom contype="1" conaffinity="1" friction="0.6 0.005 0.0001"/>
+    </default>
+    <default class="robot">
+      <geom contype="2" conaffinity="0" friction="1.0 0.005 0.0001" rgba="0.72 0.74 0.78 1"/>
+      <joint damping="0.5" armature="0.1"/>
+      <default class="wrist">
+        <joint damping="0.1" armature="0.03"/>
+      </default>
+      <default class="finger">
+        <joint damping="0.02" armature="0.0005" range="-0.45 0.9"/>
+        <geom rgba="0.15 0.15 0.17 1" friction="1.2 0.01 0.0001"/>
+      </default>
+    </default>
+    <default class="ball">
+      <geom type="sphere" contype="1" conaffinity="3" condim="6" priority="1"
+            friction="0.5 0.005 0.0001" solref="0.004 1" rgba="1 0.82 0.05 1"
+            fluidshape="ellipsoid" fluidcoef="0.225 0.25 1.5 1.0 0"/>
+    </default>
+    <default class="cup">
+      <geom contype="1" conaffinity="1" rgba="0.8 0.08 0.08 1" friction="0.6 0.005 0.0001"/>
+    </default>
+  </default>
+  <asset>
+    <texture name="floor" type="2d" builtin="checker" rgb1="0.32 0.33 0.36" rgb2="0.26 0.27 0.3" width="512" height="512"/>
+    <material name="floor" texture="floor" texrepeat="8 8" reflectance="0.05"/>
+    <material name="table" rgba="0.1 0.28 0.18 1" specular="0.1" shininess="0.1"/>
+    <material name="wood" rgba="0.42 0.3 0.2 1"/>
+  </asset>
+</mujoco>

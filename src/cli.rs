@@ -1,0 +1,103 @@
+//! Command-line interface (`clap`): parses arguments, runs a command, prints
+//! a one-line error and exits non-zero on failure.
+
+use crate::demo;
+use crate::info::ModelInfo;
+use crate::mujoco::Model;
+use crate::scene::BallKind;
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "beerpong",
+    version,
+    about = "A UR3 arm with a Jaco hand playing beer pong in MuJoCo"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Describe a model: bodies, joints and their limits, actuators, cameras, equalities.
+    Info {
+        /// MJCF file (default: the stock scene for --ball).
+        #[arg(long)]
+        model: Option<PathBuf>,
+        /// Ball variant of the stock scene.
+        #[arg(long, value_enum, default_value_t = BallKind::Seed)]
+        ball: BallKind,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// A short physics run: one ball dropped into a cup, one rolled along the
+    /// table, the arm holding still; prints where everything ended up.
+    Simulate {
+        #[arg(long, value_enum, default_value_t = BallKind::Seed)]
+        ball: BallKind,
+        /// Simulated seconds (0 < T <= 600).
+        #[arg(long, default_value_t = 2.0, value_parser = parse_seconds)]
+        seconds: f64,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn parse_seconds(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|_| format!("`{s}` is not a number"))?;
+    if v.is_finite() && v > 0.0 && v <= 600.0 {
+        Ok(v)
+    } else {
+        Err(format!("{v} is outside 0 < seconds <= 600"))
+    }
+}
+
+/// Entry point of the binary.
+pub fn main() -> ExitCode {
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn"))
+        .format_timestamp(None)
+        .init();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", format!("{e:#}").replace('\n', " "));
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Info { model, ball, json } => {
+            let path = model.unwrap_or_else(|| ball.scene_path());
+            let model = Model::from_xml(&path)?;
+            let info = ModelInfo::of(&model);
+            if json {
+                println!("{}", serde_json::to_string_pretty(&info)?);
+            } else {
+                print!("{}", info.to_text(&path));
+            }
+        }
+        Command::Simulate { ball, seconds, json } => {
+            let report = demo::simulate(ball, seconds)?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&report)?);
+            } else {
+                print!("{}", report.to_text());
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,16 @@
+//! beerpong: a UR3 arm with a Jaco hand playing beer pong in MuJoCo.
+//!
+//! Data flows one way: world ([`scene::Scene`], a [`mujoco::Simulation`]) →
+//! sensors → brain → actuators → world. Only [`mujoco`] contains `unsafe`.
+//! Ground truth (`Scene::true_ball_position`) is for the world's mechanics,
+//! scoring and tests only.
+
+pub mod cli;
+pub mod demo;
+pub mod error;
+pub mod info;
+pub mod mujoco;
+pub mod scene;
+pub mod scoring;
+
+pub use error::{Error, Result};

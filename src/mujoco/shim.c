@@ -1,0 +1,145 @@
+// See shim.h. Built by build.rs with `cc`.
+#include "shim.h"
+
+#include <setjmp.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+// Exported by Debian's libmujoco 2.2.2 (used by MuJoCo's Python bindings) but
+// not declared in its public headers.
+extern void _mjPRIVATE__set_tls_error_fn(void (*h)(const char*));
+extern void (*_mjPRIVATE__get_tls_error_fn(void))(const char*);
+extern void _mjPRIVATE__set_tls_warning_fn(void (*h)(const char*));
+extern void (*_mjPRIVATE__get_tls_warning_fn(void))(const char*);
+
+#define MSG_LEN 1024
+#define WARN_LEN 4096
+
+static _Thread_local jmp_buf* tls_jump;
+static _Thread_local char tls_error[MSG_LEN];
+static _Thread_local char tls_warnings[WARN_LEN];
+static _Thread_local int tls_warning_count;
+
+static void on_error(const char* msg) {
+  snprintf(tls_error, MSG_LEN, "%s", msg ? msg : "unknown MuJoCo error");
+  if (tls_jump) {
+    longjmp(*tls_jump, 1);
+  }
+  // Not reachable: the handler is only installed inside a guarded call.
+  fprintf(stderr, "beerpong: MuJoCo error: %s\n", tls_error);
+  _exit(70);
+}
+
+static void on_warning(const char* msg) {
+  size_t used = strlen(tls_warnings);
+  if (used + 2 < WARN_LEN) {
+    snprintf(tls_warnings + used, WARN_LEN - used, "%s%s", used ? "\n" : "", msg ? msg : "");
+  }
+  tls_warning_count++;
+}
+
+static void fallback_error(const char* msg) {
+  fprintf(stderr, "beerpong: fatal MuJoCo error outside a guarded call: %s\n", msg ? msg : "");
+  _exit(70);
+}
+
+static void fallback_warning(const char* msg) {
+  fprintf(stderr, "beerpong: MuJoCo warning: %s\n", msg ? msg : "");
+}
+
+void bp_install_fallback_handlers(void) {
+  mju_user_error = fallback_error;
+  mju_user_warning = fallback_warning;
+}
+
+int bp_take_warnings(char* buf, int len) {
+  int n = tls_warning_count;
+  if (buf && len > 0) {
+    snprintf(buf, (size_t)len, "%s", tls_warnings);
+  }
+  tls_warnings[0] = '\0';
+  tls_warning_count = 0;
+  return n;
+}
+
+// Runs BODY with the thread-local handlers installed; restores the previous
+// ones (guards nest) and reports whether MuJoCo raised an error.
+#define GUARDED(BODY)                                                  \
+  jmp_buf env;                                                         \
+  jmp_buf* volatile prev_jump = tls_jump;                              \
+  void (*volatile prev_err)(const char*) = _mjPRIVATE__get_tls_error_fn(); \
+  void (*volatile prev_warn)(const char*) = _mjPRIVATE__get_tls_warning_fn(); \
+  volatile int failed = 0;                                             \
+  tls_error[0] = '\0';                                                 \
+  _mjPRIVATE__set_tls_error_fn(on_error);                              \
+  _mjPRIVATE__set_tls_warning_fn(on_warning);                          \
+  tls_jump = &env;                                                     \
+  if (setjmp(env) == 0) {                                              \
+    BODY;                                                              \
+  } else {                                                             \
+    failed = 1;                                                        \
+  }                                                                    \
+  tls_jump = prev_jump;                                                \
+  _mjPRIVATE__set_tls_error_fn(prev_err);                              \
+  _mjPRIVATE__set_tls_warning_fn(prev_warn);                           \
+  if (failed && err && errlen > 0) {                                   \
+    snprintf(err, (size_t)errlen, "%s", tls_error);                    \
+  }
+
+mjModel* bp_load_xml(const char* path, char* err, int errlen) {
+  mjModel* volatile model = NULL;
+  GUARDED(model = mj_loadXML(path, NULL, err, errlen));
+  if (failed) {
+    return NULL;
+  }
+  return model;
+}
+
+int bp_make_data(const mjModel* m, mjData** out, char* err, int errlen) {
+  mjData* volatile d = NULL;
+  GUARDED(d = mj_makeData(m));
+  if (!failed && !d) {
+    snprintf(err, (size_t)errlen, "mj_makeData returned NULL");
+    return 1;
+  }
+  *out = d;
+  return failed;
+}
+
+int bp_copy_model(const mjModel* src, mjModel** out, char* err, int errlen) {
+  mjModel* volatile m = NULL;
+  GUARDED(m = mj_copyModel(NULL, src));
+  if (!failed && !m) {
+    snprintf(err, (size_t)errlen, "mj_copyModel returned NULL");
+    return 1;
+  }
+  *out = m;
+  return failed;
+}
+
+int bp_copy_data(mjData* dest, const mjModel* m, const mjData* src, char* err, int errlen) {
+  GUARDED(mj_copyData(dest, m, src));
+  return failed;
+}
+
+int bp_step(const mjModel* m, mjData* d, char* err, int errlen) {
+  GUARDED(mj_step(m, d));
+  return failed;
+}
+
+int bp_forward(const mjModel* m, mjData* d, char* err, int errlen) {
+  GUARDED(mj_forward(m, d));
+  return failed;
+}
+
+int bp_reset_data(const mjModel* m, mjData* d, char* err, int errlen) {
+  GUARDED(mj_resetData(m, d));
+  return failed;
+}
+
+int bp_jac_site(const mjModel* m, const mjData* d, mjtNum* jacp, mjtNum* jacr, int site,
+                char* err, int errlen) {
+  GUARDED(mj_jacSite(m, d, jacp, jacr, site));
+  return failed;
+}

@@ -1,0 +1,463 @@
+//! A model together with its simulation state (`mjData*`).
+
+use super::ids::{BodyId, CameraId, EqualityId, GeomId, JointId, SiteId};
+use super::model::Model;
+use super::{ErrBuf, check, sys};
+use crate::error::{Error, Result};
+use nalgebra::{Isometry3, Matrix3, Matrix3xX, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3};
+use std::ptr::NonNull;
+
+/// MuJoCo's warning kinds (`mjtWarning`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Warning {
+    Inertia,
+    ContactFull,
+    ConstraintFull,
+    VisualGeomFull,
+    BadQpos,
+    BadQvel,
+    BadQacc,
+    BadCtrl,
+}
+
+impl Warning {
+    const ALL: [Warning; sys::mjtWarning__mjNWARNING as usize] = [
+        Warning::Inertia,
+        Warning::ContactFull,
+        Warning::ConstraintFull,
+        Warning::VisualGeomFull,
+        Warning::BadQpos,
+        Warning::BadQvel,
+        Warning::BadQacc,
+        Warning::BadCtrl,
+    ];
+
+    /// Warnings that mean the state diverged; a step that raises one fails.
+    pub fn is_instability(self) -> bool {
+        matches!(
+            self,
+            Warning::BadQpos | Warning::BadQvel | Warning::BadQacc | Warning::BadCtrl
+        )
+    }
+
+    fn describe(self) -> &'static str {
+        match self {
+            Warning::Inertia => "(near) singular inertia matrix",
+            Warning::ContactFull => "too many contacts",
+            Warning::ConstraintFull => "too many constraints",
+            Warning::VisualGeomFull => "too many visual geoms",
+            Warning::BadQpos => "bad number in qpos",
+            Warning::BadQvel => "bad number in qvel",
+            Warning::BadQacc => "bad number in qacc",
+            Warning::BadCtrl => "bad number in ctrl",
+        }
+    }
+}
+
+/// An owned model and its state. Model fields that an episode changes
+/// (equality activation and data, collision masks, options) are mutated only
+/// through `&mut self`, so they never change under a running step.
+pub struct Simulation {
+    model: Model,
+    data: NonNull<sys::mjData>,
+    /// Warning counters already reported, to log each kind once.
+    seen_warnings: [i32; Warning::ALL.len()],
+    /// Set when a MuJoCo error abandoned a call half-way.
+    poisoned: bool,
+}
+
+// SAFETY: the `mjData` is owned exclusively by this value and has no thread
+// affinity; all writes need `&mut self`.
+unsafe impl Send for Simulation {}
+// SAFETY: `&self` methods only read the model and the data.
+unsafe impl Sync for Simulation {}
+
+impl Simulation {
+    /// Allocates the state for `model` and resets it to the reference pose.
+    pub fn new(model: Model) -> Result<Simulation> {
+        let mut out = std::ptr::null_mut();
+        let mut err = ErrBuf::new();
+        // SAFETY: valid model; `out` receives a new mjData that we own.
+        let code = unsafe { sys::bp_make_data(model.as_ptr(), &mut out, err.ptr(), err.len()) };
+        check("mj_makeData", code, &err)?;
+        let data = NonNull::new(out).ok_or_else(|| Error::Mujoco {
+            call: "mj_makeData",
+            message: "returned NULL".into(),
+        })?;
+        let mut sim = Simulation {
+            model,
+            data,
+            seen_warnings: [0; Warning::ALL.len()],
+            poisoned: false,
+        };
+        sim.forward()?;
+        Ok(sim)
+    }
+
+    /// Loads a model file and creates its simulation.
+    pub fn from_xml(path: impl AsRef<std::path::Path>) -> Result<Simulation> {
+        Simulation::new(Model::from_xml(path)?)
+    }
+
+    /// A deep copy of model and state, e.g. for a planning rollout.
+    pub fn try_clone(&self) -> Result<Simulation> {
+        self.ensure_valid()?;
+        let mut copy = Simulation::new(self.model.try_clone()?)?;
+        copy.copy_state_from(self)?;
+        Ok(copy)
+    }
+
+    /// Copies the full state (`mj_copyData`) from a simulation of a model with
+    /// the same layout.
+    pub fn copy_state_from(&mut self, other: &Simulation) -> Result<()> {
+        if !self.model.same_layout(&other.model) {
+            return Err(Error::Invalid(
+                "cannot copy state between models of different sizes".into(),
+            ));
+        }
+        other.ensure_valid()?;
+        let mut err = ErrBuf::new();
+        // SAFETY: both data blocks are valid and were allocated for models of
+        // identical sizes (checked above); `self.data` is exclusively ours.
+        let code = unsafe {
+            sys::bp_copy_data(
+                self.data.as_ptr(),
+                self.model.as_ptr(),
+                other.data.as_ptr(),
+                err.ptr(),
+                err.len(),
+            )
+        };
+        self.poisoned = code != 0;
+        check("mj_copyData", code, &err)?;
+        self.seen_warnings = other.seen_warnings;
+        Ok(())
+    }
+
+    /// The model.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The model, mutably: for options and for fields that keep sizes.
+    pub fn model_mut(&mut self) -> &mut Model {
+        &mut self.model
+    }
+
+    fn data(&self) -> &sys::mjData {
+        // SAFETY: `data` is a live mjData owned by `self`.
+        unsafe { self.data.as_ref() }
+    }
+
+    fn ensure_valid(&self) -> Result<()> {
+        if self.poisoned {
+            Err(Error::Poisoned)
+        } else {
+            Ok(())
+        }
+    }
+
+    /// Advances the simulation by one timestep (`mj_step`). Fails on a MuJoCo
+    /// error or when MuJoCo reports the state diverged (NaN or huge values in
+    /// qpos/qvel/qacc/ctrl); MuJoCo then has already reset the state.
+    pub fn step(&mut self) -> Result<()> {
+        self.ensure_valid()?;
+        let mut err = ErrBuf::new();
+        // SAFETY: model and data are valid and belong together; exclusive access.
+        let code = unsafe { sys::bp_step(self.model.as_ptr(), self.data.as_ptr(), err.ptr(), err.len()) };
+        self.poisoned = code != 0;
+        check("mj_step", code, &err)?;
+        self.check_warnings()
+    }
+
+    /// Steps `n` times, stopping at the first error.
+    pub fn step_n(&mut self, n: usize) -> Result<()> {
+        (0..n).try_for_each(|_| self.step())
+    }
+
+    /// Recomputes all derived quantities for the current state (`mj_forward`).
+    pub fn forward(&mut self) -> Result<()> {
+        self.ensure_valid()?;
+        let mut err = ErrBuf::new();
+        // SAFETY: as in `step`.
+        let code = unsafe { sys::bp_forward(self.model.as_ptr(), self.data.as_ptr(), err.ptr(), err.len()) };
+        self.poisoned = code != 0;
+        check("mj_forward", code, &err)?;
+        self.check_warnings()
+    }
+
+    /// Resets the state to the model's reference configuration (`mj_resetData`)
+    /// and recomputes kinematics. Also clears an earlier MuJoCo error.
+    pub fn reset(&mut self) -> Result<()> {
+        let mut err = ErrBuf::new();
+        // SAFETY: as in `step`; mj_resetData also resets MuJoCo's stack pointer.
+        let code =
+            unsafe { sys::bp_reset_data(self.model.as_ptr(), self.data.as_ptr(), err.ptr(), err.len()) };
+        check("mj_resetData", code, &err)?;
+        self.poisoned = false;
+        self.seen_warnings = [0; Warning::ALL.len()];
+        self.forward()
+    }
+
+    fn check_warnings(&mut self) -> Result<()> {
+        for (i, kind) in Warning::ALL.iter().copied().enumerate() {
+            let stat = self.data().warning[i];
+            if stat.number > self.seen_warnings[i] {
+                let first = self.seen_warnings[i] == 0;
+                self.seen_warnings[i] = stat.number;
+                if kind.is_instability() {
+                    return Err(Error::Instability {
+                        time: self.time(),
+                        warning: kind.describe(),
+                        info: stat.lastinfo,
+                    });
+                }
+                if first {
+                    log::warn!(
+                        "MuJoCo warning at t = {:.4} s: {} (index {})",
+                        self.time(),
+                        kind.describe(),
+                        stat.lastinfo
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// How often MuJoCo raised a warning of this kind since the last reset.
+    pub fn warning_count(&self, kind: Warning) -> i32 {
+        let i = Warning::ALL.iter().position(|k| *k == kind).unwrap_or(0);
+        self.data().warning[i].number
+    }
+
+    /// `n * width` elements of a data array.
+    fn array<T>(&self, ptr: *const T, n: usize) -> &[T] {
+        if n == 0 || ptr.is_null() {
+            return &[];
+        }
+        // SAFETY: MuJoCo allocates each mjData array with the length the model
+        // declares for it, alive as long as `self`.
+        unsafe { std::slice::from_raw_parts(ptr, n) }
+    }
+
+    fn array_mut<T>(&mut self, ptr: *mut T, n: usize) -> &mut [T] {
+        if n == 0 || ptr.is_null() {
+            return &mut [];
+        }
+        // SAFETY: as in `array`; `&mut self` makes the access exclusive.
+        unsafe { std::slice::from_raw_parts_mut(ptr, n) }
+    }
+
+    /// Simulation time in seconds.
+    pub fn time(&self) -> f64 {
+        self.data().time
+    }
+    pub fn qpos(&self) -> &[f64] {
+        self.array(self.data().qpos, self.model.nq())
+    }
+    pub fn qpos_mut(&mut self) -> &mut [f64] {
+        let (p, n) = (self.data().qpos, self.model.nq());
+        self.array_mut(p, n)
+    }
+    pub fn qvel(&self) -> &[f64] {
+        self.array(self.data().qvel, self.model.nv())
+    }
+    pub fn qvel_mut(&mut self) -> &mut [f64] {
+        let (p, n) = (self.data().qvel, self.model.nv());
+        self.array_mut(p, n)
+    }
+    pub fn qacc(&self) -> &[f64] {
+        self.array(self.data().qacc, self.model.nv())
+    }
+    pub fn ctrl(&self) -> &[f64] {
+        self.array(self.data().ctrl, self.model.nu())
+    }
+    pub fn ctrl_mut(&mut self) -> &mut [f64] {
+        let (p, n) = (self.data().ctrl, self.model.nu());
+        self.array_mut(p, n)
+    }
+    pub fn act(&self) -> &[f64] {
+        self.array(self.data().act, self.model.na())
+    }
+    /// Force each actuator applies (after clamping to `forcerange`).
+    pub fn actuator_force(&self) -> &[f64] {
+        self.array(self.data().actuator_force, self.model.nu())
+    }
+    /// Number of active contacts.
+    pub fn ncon(&self) -> usize {
+        self.data().ncon.max(0) as usize
+    }
+    /// The two geoms of each active contact.
+    pub fn contact_geoms(&self) -> Vec<(GeomId, GeomId)> {
+        use super::ids::ElementId;
+        self.array(self.data().contact, self.ncon())
+            .iter()
+            .map(|c| {
+                (
+                    GeomId::from_index(c.geom1 as usize),
+                    GeomId::from_index(c.geom2 as usize),
+                )
+            })
+            .collect()
+    }
+
+    fn vec3(&self, ptr: *const f64, index: usize, count: usize) -> Vector3<f64> {
+        let s = &self.array(ptr, 3 * count)[3 * index..3 * index + 3];
+        Vector3::new(s[0], s[1], s[2])
+    }
+    fn mat3(&self, ptr: *const f64, index: usize, count: usize) -> Matrix3<f64> {
+        let s = &self.array(ptr, 9 * count)[9 * index..9 * index + 9];
+        Matrix3::from_row_slice(s)
+    }
+    fn pose(pos: Vector3<f64>, mat: Matrix3<f64>) -> Isometry3<f64> {
+        let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(mat));
+        Isometry3::from_parts(Translation3::from(pos), rot)
+    }
+
+    /// World position of a body frame (`xpos`).
+    pub fn body_position(&self, b: BodyId) -> Vector3<f64> {
+        self.vec3(self.data().xpos, b.index(), self.model.nbody())
+    }
+    /// World orientation of a body frame (`xquat`).
+    pub fn body_quat(&self, b: BodyId) -> UnitQuaternion<f64> {
+        let s = &self.array(self.data().xquat, 4 * self.model.nbody())[4 * b.index()..4 * b.index() + 4];
+        UnitQuaternion::from_quaternion(Quaternion::new(s[0], s[1], s[2], s[3]))
+    }
+    /// World pose of a body frame.
+    pub fn body_pose(&self, b: BodyId) -> Isometry3<f64> {
+        Isometry3::from_parts(Translation3::from(self.body_position(b)), self.body_quat(b))
+    }
+    /// World linear velocity of a body frame's origin (from `cvel`).
+    pub fn body_velocity(&self, b: BodyId) -> Vector3<f64> {
+        // cvel is (angular, linear) at the subtree centre of mass of the root;
+        // shift the linear part to the body origin.
+        let nbody = self.model.nbody();
+        let c = &self.array(self.data().cvel, 6 * nbody)[6 * b.index()..6 * b.index() + 6];
+        let w = Vector3::new(c[0], c[1], c[2]);
+        let v = Vector3::new(c[3], c[4], c[5]);
+        let root = {
+            let m = &self.model;
+            let mut r = b;
+            while m.body_parent(r).index() != 0 {
+                r = m.body_parent(r);
+            }
+            r
+        };
+        let com = self.vec3(self.data().subtree_com, root.index(), nbody);
+        v + w.cross(&(self.body_position(b) - com))
+    }
+    /// World pose of a site.
+    pub fn site_pose(&self, s: SiteId) -> Isometry3<f64> {
+        let n = self.model.nsite();
+        Self::pose(
+            self.vec3(self.data().site_xpos, s.index(), n),
+            self.mat3(self.data().site_xmat, s.index(), n),
+        )
+    }
+    /// World pose of a geom.
+    pub fn geom_pose(&self, g: GeomId) -> Isometry3<f64> {
+        let n = self.model.ngeom();
+        Self::pose(
+            self.vec3(self.data().geom_xpos, g.index(), n),
+            self.mat3(self.data().geom_xmat, g.index(), n),
+        )
+    }
+    /// World position and rotation matrix of a camera (`cam_xpos`, `cam_xmat`);
+    /// the camera looks along its −Z axis with +Y up in the image.
+    pub fn camera_frame(&self, c: CameraId) -> (Vector3<f64>, Matrix3<f64>) {
+        let n = self.model.ncam();
+        (
+            self.vec3(self.data().cam_xpos, c.index(), n),
+            self.mat3(self.data().cam_xmat, c.index(), n),
+        )
+    }
+    /// World pose of a camera.
+    pub fn camera_pose(&self, c: CameraId) -> Isometry3<f64> {
+        let (p, m) = self.camera_frame(c);
+        Self::pose(p, m)
+    }
+    /// World position of a joint's anchor (`xanchor`).
+    pub fn joint_anchor(&self, j: JointId) -> Vector3<f64> {
+        self.vec3(self.data().xanchor, j.index(), self.model.njnt())
+    }
+    /// World direction of a joint's axis (`xaxis`).
+    pub fn joint_axis(&self, j: JointId) -> Vector3<f64> {
+        self.vec3(self.data().xaxis, j.index(), self.model.njnt())
+    }
+
+    /// Translational and rotational Jacobians (3 × nv each) of a site.
+    pub fn site_jacobian(&mut self, s: SiteId) -> Result<(Matrix3xX<f64>, Matrix3xX<f64>)> {
+        self.ensure_valid()?;
+        let nv = self.model.nv();
+        if s.index() >= self.model.nsite() {
+            return Err(Error::Invalid(format!("site index {} out of range", s.index())));
+        }
+        let mut jacp = vec![0.0; 3 * nv];
+        let mut jacr = vec![0.0; 3 * nv];
+        let mut err = ErrBuf::new();
+        // SAFETY: buffers hold 3*nv numbers each as mj_jacSite requires; the
+        // site index is in range (checked above).
+        let code = unsafe {
+            sys::bp_jac_site(
+                self.model.as_ptr(),
+                self.data.as_ptr(),
+                jacp.as_mut_ptr(),
+                jacr.as_mut_ptr(),
+                s.index() as i32,
+                err.ptr(),
+                err.len(),
+            )
+        };
+        check("mj_jacSite", code, &err)?;
+        // MuJoCo writes row-major 3 × nv.
+        Ok((Matrix3xX::from_row_slice(&jacp), Matrix3xX::from_row_slice(&jacr)))
+    }
+
+    /// Switches a weld constraint on with `body` as its second body, holding
+    /// it at its current pose relative to the first body: the relative pose is
+    /// written into `eq_data` (anchor 0, relpos, relquat, torquescale 1).
+    pub fn weld_attach(&mut self, eq: EqualityId, body: BodyId) -> Result<()> {
+        let (kind, body1, _) = self.model.equality_objects(eq);
+        if kind != sys::mjtEq__mjEQ_WELD {
+            return Err(Error::Invalid(format!(
+                "equality `{}` is not a weld",
+                self.model.name(eq).unwrap_or("?")
+            )));
+        }
+        // Kinematics after mj_step describe the state before integration:
+        // bring them up to date so the stored pose is the current one.
+        self.forward()?;
+        let b1 = <BodyId as super::ids::ElementId>::from_index(body1);
+        let p1 = self.body_pose(b1);
+        let p2 = self.body_pose(body);
+        let rel = p1.inverse() * p2;
+        let t = rel.translation.vector;
+        let q = rel.rotation.into_inner();
+        let data = [0.0, 0.0, 0.0, t.x, t.y, t.z, q.w, q.i, q.j, q.k, 1.0];
+        self.model.set_equality_body2(eq, body);
+        self.model.set_equality(eq, true, Some(&data));
+        self.forward()
+    }
+
+    /// Switches an equality constraint off.
+    pub fn weld_release(&mut self, eq: EqualityId) {
+        self.model.set_equality(eq, false, None);
+    }
+}
+
+impl Drop for Simulation {
+    fn drop(&mut self) {
+        // SAFETY: we own the data; the model outlives this call (dropped after).
+        unsafe { sys::mj_deleteData(self.data.as_ptr()) }
+    }
+}
+
+impl std::fmt::Debug for Simulation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Simulation")
+            .field("model", &self.model)
+            .field("time", &self.time())
+            .finish()
+    }
+}

@@ -1,0 +1,213 @@
+//! The beer-pong scene: which MJCF file to load and the named elements the
+//! rest of the program uses (joints, actuators, sites, balls, cups, cameras).
+
+use crate::error::{Error, Result};
+use crate::mujoco::{ActuatorId, BodyId, CameraId, EqualityId, GeomId, JointId, Model, Simulation, SiteId};
+use std::path::{Path, PathBuf};
+
+/// Directory holding the MJCF files (the crate's `mjcf/`).
+pub fn mjcf_dir() -> PathBuf {
+    std::env::var_os("BEERPONG_MJCF_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("mjcf"))
+}
+
+/// Which ball the scene uses.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum BallKind {
+    /// The seed report's ball: 50 mm, 65.45 g, solid.
+    #[default]
+    Seed,
+    /// A regulation ping-pong ball: 40 mm, 2.7 g, hollow shell.
+    Pingpong,
+}
+
+impl BallKind {
+    /// The top-level scene file for this ball.
+    pub fn scene_path(self) -> PathBuf {
+        mjcf_dir().join(match self {
+            BallKind::Seed => "scene.xml",
+            BallKind::Pingpong => "scene_pingpong.xml",
+        })
+    }
+
+    /// Nominal radius in metres (known to the robot: it is part of the task).
+    pub fn radius(self) -> f64 {
+        match self {
+            BallKind::Seed => 0.025,
+            BallKind::Pingpong => 0.020,
+        }
+    }
+}
+
+/// Names of the UR3's joints, base to wrist; the velocity actuators carry the same names.
+pub const ARM_JOINTS: [&str; 6] = [
+    "shoulder_pan",
+    "shoulder_lift",
+    "elbow",
+    "wrist_1",
+    "wrist_2",
+    "wrist_3",
+];
+/// Names of the finger joints and their position actuators.
+pub const FINGERS: [&str; 3] = ["finger_1", "finger_2", "finger_3"];
+/// Number of cups.
+pub const NUM_CUPS: usize = 6;
+/// Number of balls.
+pub const NUM_BALLS: usize = 2;
+
+/// A ball of the scene.
+#[derive(Debug, Clone, Copy)]
+pub struct Ball {
+    pub body: BodyId,
+    pub geom: GeomId,
+    pub joint: JointId,
+}
+
+/// A cup of the scene.
+#[derive(Debug, Clone, Copy)]
+pub struct Cup {
+    pub body: BodyId,
+    /// Site at the rim centre.
+    pub rim: SiteId,
+}
+
+/// Ids of the named elements, looked up once; fails with the missing name.
+#[derive(Debug, Clone)]
+pub struct SceneIds {
+    pub arm_joints: [JointId; 6],
+    pub arm_actuators: [ActuatorId; 6],
+    pub finger_joints: [JointId; 3],
+    pub finger_actuators: [ActuatorId; 3],
+    pub ee: SiteId,
+    pub grip: SiteId,
+    pub hand: BodyId,
+    pub grasp: EqualityId,
+    pub balls: [Ball; NUM_BALLS],
+    pub cups: [Cup; NUM_CUPS],
+    pub table_top: GeomId,
+    pub overhead: CameraId,
+    pub broadcast: CameraId,
+}
+
+impl SceneIds {
+    pub fn lookup(m: &Model) -> Result<SceneIds> {
+        let arr6 = |f: &dyn Fn(&str) -> Result<JointId>| -> Result<[JointId; 6]> {
+            let v: Vec<_> = ARM_JOINTS.iter().map(|n| f(n)).collect::<Result<_>>()?;
+            Ok([v[0], v[1], v[2], v[3], v[4], v[5]])
+        };
+        let arm_joints = arr6(&|n| m.joint(n))?;
+        let a: Vec<_> = ARM_JOINTS.iter().map(|n| m.actuator(n)).collect::<Result<_>>()?;
+        let fj: Vec<_> = FINGERS.iter().map(|n| m.joint(n)).collect::<Result<_>>()?;
+        let fa: Vec<_> = FINGERS.iter().map(|n| m.actuator(n)).collect::<Result<_>>()?;
+        let ball = |i: usize| -> Result<Ball> {
+            let name = format!("ball{i}");
+            Ok(Ball {
+                body: m.body(&name)?,
+                geom: m.geom(&name)?,
+                joint: m.joint(&name)?,
+            })
+        };
+        let cup = |i: usize| -> Result<Cup> {
+            Ok(Cup {
+                body: m.body(&format!("cup{i}"))?,
+                rim: m.site(&format!("cup{i}_rim"))?,
+            })
+        };
+        Ok(SceneIds {
+            arm_joints,
+            arm_actuators: [a[0], a[1], a[2], a[3], a[4], a[5]],
+            finger_joints: [fj[0], fj[1], fj[2]],
+            finger_actuators: [fa[0], fa[1], fa[2]],
+            ee: m.site("ee")?,
+            grip: m.site("grip")?,
+            hand: m.body("hand")?,
+            grasp: m.equality("grasp")?,
+            balls: [ball(0)?, ball(1)?],
+            cups: [cup(0)?, cup(1)?, cup(2)?, cup(3)?, cup(4)?, cup(5)?],
+            table_top: m.geom("table_top")?,
+            overhead: m.camera("overhead")?,
+            broadcast: m.camera("broadcast")?,
+        })
+    }
+}
+
+/// The simulated world: the simulation plus the ids of its named elements.
+#[derive(Debug)]
+pub struct Scene {
+    pub sim: Simulation,
+    pub ids: SceneIds,
+    pub ball_kind: BallKind,
+}
+
+/// Collision masks of a free ball and of a held one (see `mjcf/common.xml`).
+const BALL_FREE_MASK: (i32, i32) = (1, 3);
+const BALL_HELD_MASK: (i32, i32) = (1, 1);
+
+impl Scene {
+    /// Loads the stock scene for a ball.
+    pub fn load(ball_kind: BallKind) -> Result<Scene> {
+        Scene::from_path(ball_kind.scene_path(), ball_kind)
+    }
+
+    /// Loads a scene file that follows the stock scene's naming.
+    pub fn from_path(path: impl AsRef<Path>, ball_kind: BallKind) -> Result<Scene> {
+        let sim = Simulation::from_xml(path)?;
+        let ids = SceneIds::lookup(sim.model())?;
+        Ok(Scene { sim, ids, ball_kind })
+    }
+
+    /// Holds ball `i` with the `grasp` weld at its current pose relative to
+    /// the hand, and stops the hand's geoms from colliding with it.
+    pub fn attach_ball(&mut self, i: usize) -> Result<()> {
+        let ball = *self
+            .ids
+            .balls
+            .get(i)
+            .ok_or_else(|| Error::Invalid(format!("no ball {i}")))?;
+        self.sim.weld_attach(self.ids.grasp, ball.body)?;
+        let (t, a) = BALL_HELD_MASK;
+        self.sim.model_mut().set_geom_collision(ball.geom, t, a);
+        Ok(())
+    }
+
+    /// Switches the weld off and lets ball `i` collide with the hand again.
+    pub fn release_ball(&mut self, i: usize) -> Result<()> {
+        let ball = *self
+            .ids
+            .balls
+            .get(i)
+            .ok_or_else(|| Error::Invalid(format!("no ball {i}")))?;
+        self.sim.weld_release(self.ids.grasp);
+        let (t, a) = BALL_FREE_MASK;
+        self.sim.model_mut().set_geom_collision(ball.geom, t, a);
+        Ok(())
+    }
+
+    /// Ground truth: the ball's centre. For the world, scoring and tests only —
+    /// never for the robot's brain.
+    pub fn true_ball_position(&self, i: usize) -> nalgebra::Vector3<f64> {
+        self.sim.body_position(self.ids.balls[i].body)
+    }
+
+    /// Places ball `i` at rest at `pos` (world set-up, before an episode).
+    pub fn place_ball(&mut self, i: usize, pos: nalgebra::Vector3<f64>) -> Result<()> {
+        let j = self.ids.balls[i].joint;
+        let qa = self.sim.model().joint_qpos_adr(j);
+        let da = self.sim.model().joint_dof_adr(j);
+        let q = self.sim.qpos_mut();
+        q[qa..qa + 3].copy_from_slice(pos.as_slice());
+        q[qa + 3..qa + 7].copy_from_slice(&[1.0, 0.0, 0.0, 0.0]);
+        self.sim.qvel_mut()[da..da + 6].fill(0.0);
+        self.sim.forward()
+    }
+
+    /// Sets ball `i`'s linear velocity (world set-up and tests).
+    pub fn set_ball_velocity(&mut self, i: usize, v: nalgebra::Vector3<f64>) {
+        let da = self.sim.model().joint_dof_adr(self.ids.balls[i].joint);
+        self.sim.qvel_mut()[da..da + 3].copy_from_slice(v.as_slice());
+    }
+}

@@ -1,0 +1,25 @@
+//! Where a ball ended up: inside which cup, if any. Uses the known static
+//! scene (cup poses and dimensions from the model) and a ball position.
+
+use crate::scene::{NUM_CUPS, Scene};
+use nalgebra::Vector3;
+
+/// Inner radius of a cup's wall at the rim (0.04 m outer, 3 mm wall).
+pub const CUP_INNER_RADIUS: f64 = 0.037;
+
+/// The cup whose volume (below the rim, within the wall) contains `p`.
+pub fn cup_containing(scene: &Scene, p: &Vector3<f64>) -> Option<usize> {
+    (0..NUM_CUPS).find(|&k| {
+        let cup = &scene.ids.cups[k];
+        let base = scene.sim.body_position(cup.body);
+        let rim = scene.sim.site_pose(cup.rim).translation.vector;
+        let radial = ((p.x - base.x).powi(2) + (p.y - base.y).powi(2)).sqrt();
+        radial < CUP_INNER_RADIUS && p.z > base.z && p.z < rim.z
+    })
+}
+
+/// Horizontal distance from `p` to cup `k`'s centre.
+pub fn distance_to_cup(scene: &Scene, k: usize, p: &Vector3<f64>) -> f64 {
+    let rim = scene.sim.site_pose(scene.ids.cups[k].rim).translation.vector;
+    ((p.x - rim.x).powi(2) + (p.y - rim.y).powi(2)).sqrt()
+}
