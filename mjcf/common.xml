@@ -13,11 +13,14 @@
     <headlight ambient="0.35 0.35 0.35" diffuse="0.45 0.45 0.45" specular="0.05 0.05 0.05"/>
   </visual>
   <default>
-    <!-- Collision masks: static scene (1,1); robot (2,0) touches only balls;
-         a free ball (1,3) touches everything; a held ball is switched to (1,1)
-         so the hand that holds it cannot push it. -->
+    <!-- Collision masks (contype, conaffinity); a pair collides when one's
+         contype shares a bit with the other's conaffinity. Static scene and
+         cups (1,0) and the robot (2,0) touch only balls, so the 120 cup walls
+         are never tested against the table or floor; a free ball (1,3)
+         touches everything; a held ball is switched to (1,1) so the hand that
+         holds it cannot push it. -->
     <default class="scene">
-      <geom contype="1" conaffinity="1" friction="0.6 0.005 0.0001"/>
+      <geom contype="1" conaffinity="0" friction="0.6 0.005 0.0001"/>
     </default>
     <default class="robot">
       <geom contype="2" conaffinity="0" friction="1.0 0.005 0.0001" rgba="0.72 0.74 0.78 1"/>
@@ -36,7 +39,7 @@
             fluidshape="ellipsoid" fluidcoef="0.225 0.25 1.5 1.0 0"/>
     </default>
     <default class="cup">
-      <geom contype="1" conaffinity="1" rgba="0.8 0.08 0.08 1" friction="0.6 0.005 0.0001"/>
+      <geom contype="1" conaffinity="0" rgba="0.8 0.08 0.08 1" friction="0.6 0.005 0.0001"/>
     </default>
   </default>
   <asset>

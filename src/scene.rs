@@ -70,7 +70,8 @@ pub struct Ball {
 /// A cup of the scene.
 #[derive(Debug, Clone, Copy)]
 pub struct Cup {
-    pub body: BodyId,
+    /// Site at the centre of the cup's bottom (on the table top).
+    pub base: SiteId,
     /// Site at the rim centre.
     pub rim: SiteId,
 }
@@ -113,7 +114,7 @@ impl SceneIds {
         };
         let cup = |i: usize| -> Result<Cup> {
             Ok(Cup {
-                body: m.body(&format!("cup{i}"))?,
+                base: m.site(&format!("cup{i}_base"))?,
                 rim: m.site(&format!("cup{i}_rim"))?,
             })
         };

@@ -11,7 +11,7 @@ pub const CUP_INNER_RADIUS: f64 = 0.037;
 pub fn cup_containing(scene: &Scene, p: &Vector3<f64>) -> Option<usize> {
     (0..NUM_CUPS).find(|&k| {
         let cup = &scene.ids.cups[k];
-        let base = scene.sim.body_position(cup.body);
+        let base = scene.sim.site_pose(cup.base).translation.vector;
         let rim = scene.sim.site_pose(cup.rim).translation.vector;
         let radial = ((p.x - base.x).powi(2) + (p.y - base.y).powi(2)).sqrt();
         radial < CUP_INNER_RADIUS && p.z > base.z && p.z < rim.z

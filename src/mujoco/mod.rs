@@ -96,6 +96,10 @@ impl ErrBuf {
 
 /// Logs the warnings MuJoCo emitted during the last guarded call on this thread.
 fn flush_warnings(call: &str) {
+    // SAFETY: reads a thread-local counter.
+    if unsafe { sys::bp_warning_count() } == 0 {
+        return;
+    }
     let mut buf = [0 as c_char; 4096];
     // SAFETY: the buffer is valid for its length; the shim NUL-terminates.
     let count = unsafe { sys::bp_take_warnings(buf.as_mut_ptr(), buf.len() as c_int) };
@@ -108,15 +112,25 @@ fn flush_warnings(call: &str) {
     }
 }
 
-/// Turns a shim return code into a `Result`.
-fn check(call: &'static str, code: c_int, err: &ErrBuf) -> Result<()> {
+/// Turns a shim return code into a `Result` with MuJoCo's message.
+fn check(call: &'static str, code: c_int) -> Result<()> {
     flush_warnings(call);
     if code == 0 {
-        Ok(())
-    } else {
-        Err(Error::Mujoco {
-            call,
-            message: err.message(),
-        })
+        return Ok(());
     }
+    let mut err = ErrBuf::new();
+    // SAFETY: the buffer is writable for the length passed; the shim
+    // NUL-terminates.
+    unsafe { sys::bp_take_error(err.ptr(), err.len()) };
+    Err(Error::Mujoco {
+        call,
+        message: err.message(),
+    })
+}
+
+/// MuJoCo's Halton sequence (`mju_Halton`), used to inject the same control
+/// noise as `mujoco-testspeed` in the step benchmark.
+pub fn halton(index: i32, base: i32) -> f64 {
+    // SAFETY: pure arithmetic on its arguments.
+    unsafe { sys::mju_Halton(index, base) }
 }

@@ -65,11 +65,10 @@ impl Model {
     /// A deep copy through `mj_copyModel`.
     pub fn try_clone(&self) -> Result<Model> {
         let mut out = std::ptr::null_mut();
-        let mut err = ErrBuf::new();
         // SAFETY: `self.raw` is a valid model; `out` receives a new model that
         // we own from here on (or stays NULL on failure).
-        let code = unsafe { sys::bp_copy_model(self.raw.as_ptr(), &mut out, err.ptr(), err.len()) };
-        check("mj_copyModel", code, &err)?;
+        let code = unsafe { sys::bp_copy_model(self.raw.as_ptr(), &mut out) };
+        check("mj_copyModel", code)?;
         NonNull::new(out)
             .map(|raw| Model { raw })
             .ok_or_else(|| Error::Mujoco {

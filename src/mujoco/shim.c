@@ -53,6 +53,14 @@ void bp_install_fallback_handlers(void) {
   mju_user_warning = fallback_warning;
 }
 
+int bp_warning_count(void) { return tls_warning_count; }
+
+void bp_take_error(char* buf, int len) {
+  if (buf && len > 0) {
+    snprintf(buf, (size_t)len, "%s", tls_error);
+  }
+}
+
 int bp_take_warnings(char* buf, int len) {
   int n = tls_warning_count;
   if (buf && len > 0) {
@@ -64,14 +72,14 @@ int bp_take_warnings(char* buf, int len) {
 }
 
 // Runs BODY with the thread-local handlers installed; restores the previous
-// ones (guards nest) and reports whether MuJoCo raised an error.
+// ones (guards nest) and sets `failed` if MuJoCo raised an error, whose text
+// then stays in tls_error for bp_take_error.
 #define GUARDED(BODY)                                                  \
   jmp_buf env;                                                         \
   jmp_buf* volatile prev_jump = tls_jump;                              \
   void (*volatile prev_err)(const char*) = _mjPRIVATE__get_tls_error_fn(); \
   void (*volatile prev_warn)(const char*) = _mjPRIVATE__get_tls_warning_fn(); \
   volatile int failed = 0;                                             \
-  tls_error[0] = '\0';                                                 \
   _mjPRIVATE__set_tls_error_fn(on_error);                              \
   _mjPRIVATE__set_tls_warning_fn(on_warning);                          \
   tls_jump = &env;                                                     \
@@ -83,63 +91,65 @@ int bp_take_warnings(char* buf, int len) {
   tls_jump = prev_jump;                                                \
   _mjPRIVATE__set_tls_error_fn(prev_err);                              \
   _mjPRIVATE__set_tls_warning_fn(prev_warn);                           \
-  if (failed && err && errlen > 0) {                                   \
-    snprintf(err, (size_t)errlen, "%s", tls_error);                    \
+  if (!failed) {                                                       \
+    tls_error[0] = '\0';                                               \
   }
 
 mjModel* bp_load_xml(const char* path, char* err, int errlen) {
   mjModel* volatile model = NULL;
   GUARDED(model = mj_loadXML(path, NULL, err, errlen));
   if (failed) {
+    if (err && errlen > 0) {
+      snprintf(err, (size_t)errlen, "%s", tls_error);
+    }
     return NULL;
   }
   return model;
 }
 
-int bp_make_data(const mjModel* m, mjData** out, char* err, int errlen) {
+int bp_make_data(const mjModel* m, mjData** out) {
   mjData* volatile d = NULL;
   GUARDED(d = mj_makeData(m));
   if (!failed && !d) {
-    snprintf(err, (size_t)errlen, "mj_makeData returned NULL");
+    snprintf(tls_error, MSG_LEN, "mj_makeData returned NULL");
     return 1;
   }
   *out = d;
   return failed;
 }
 
-int bp_copy_model(const mjModel* src, mjModel** out, char* err, int errlen) {
+int bp_copy_model(const mjModel* src, mjModel** out) {
   mjModel* volatile m = NULL;
   GUARDED(m = mj_copyModel(NULL, src));
   if (!failed && !m) {
-    snprintf(err, (size_t)errlen, "mj_copyModel returned NULL");
+    snprintf(tls_error, MSG_LEN, "mj_copyModel returned NULL");
     return 1;
   }
   *out = m;
   return failed;
 }
 
-int bp_copy_data(mjData* dest, const mjModel* m, const mjData* src, char* err, int errlen) {
+int bp_copy_data(mjData* dest, const mjModel* m, const mjData* src) {
   GUARDED(mj_copyData(dest, m, src));
   return failed;
 }
 
-int bp_step(const mjModel* m, mjData* d, char* err, int errlen) {
+int bp_step(const mjModel* m, mjData* d) {
   GUARDED(mj_step(m, d));
   return failed;
 }
 
-int bp_forward(const mjModel* m, mjData* d, char* err, int errlen) {
+int bp_forward(const mjModel* m, mjData* d) {
   GUARDED(mj_forward(m, d));
   return failed;
 }
 
-int bp_reset_data(const mjModel* m, mjData* d, char* err, int errlen) {
+int bp_reset_data(const mjModel* m, mjData* d) {
   GUARDED(mj_resetData(m, d));
   return failed;
 }
 
-int bp_jac_site(const mjModel* m, const mjData* d, mjtNum* jacp, mjtNum* jacr, int site,
-                char* err, int errlen) {
+int bp_jac_site(const mjModel* m, const mjData* d, mjtNum* jacp, mjtNum* jacr, int site) {
   GUARDED(mj_jacSite(m, d, jacp, jacr, site));
   return failed;
 }

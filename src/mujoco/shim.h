@@ -1,6 +1,6 @@
 // Guarded entry points into MuJoCo. Each wrapper installs a thread-local
-// error handler, calls MuJoCo, and returns non-zero (with MuJoCo's message in
-// `err`) if MuJoCo raised `mju_error`, instead of letting it exit the process.
+// error handler, calls MuJoCo, and returns non-zero if MuJoCo raised
+// `mju_error` (message: bp_take_error), instead of letting it exit the process.
 // The longjmp only ever crosses MuJoCo's own C frames and this file's: no
 // Rust frame lies between the setjmp and the MuJoCo call.
 #ifndef BEERPONG_SHIM_H
@@ -12,18 +12,23 @@
 // guarded call (never waits on stdin). Idempotent.
 void bp_install_fallback_handlers(void);
 
+// Number of warnings collected on this thread since the last take.
+int bp_warning_count(void);
+
+// Copies the message of the last failed guarded call on this thread.
+void bp_take_error(char* buf, int len);
+
 // Copies the warnings MuJoCo printed during the last guarded call on this
 // thread into `buf` (newline separated) and clears them; returns their count.
 int bp_take_warnings(char* buf, int len);
 
 mjModel* bp_load_xml(const char* path, char* err, int errlen);
-int bp_make_data(const mjModel* m, mjData** out, char* err, int errlen);
-int bp_copy_model(const mjModel* src, mjModel** out, char* err, int errlen);
-int bp_copy_data(mjData* dest, const mjModel* m, const mjData* src, char* err, int errlen);
-int bp_step(const mjModel* m, mjData* d, char* err, int errlen);
-int bp_forward(const mjModel* m, mjData* d, char* err, int errlen);
-int bp_reset_data(const mjModel* m, mjData* d, char* err, int errlen);
-int bp_jac_site(const mjModel* m, const mjData* d, mjtNum* jacp, mjtNum* jacr, int site,
-                char* err, int errlen);
+int bp_make_data(const mjModel* m, mjData** out);
+int bp_copy_model(const mjModel* src, mjModel** out);
+int bp_copy_data(mjData* dest, const mjModel* m, const mjData* src);
+int bp_step(const mjModel* m, mjData* d);
+int bp_forward(const mjModel* m, mjData* d);
+int bp_reset_data(const mjModel* m, mjData* d);
+int bp_jac_site(const mjModel* m, const mjData* d, mjtNum* jacp, mjtNum* jacr, int site);
 
 #endif

@@ -2,7 +2,7 @@
 
 use super::ids::{BodyId, CameraId, EqualityId, GeomId, JointId, SiteId};
 use super::model::Model;
-use super::{ErrBuf, check, sys};
+use super::{check, sys};
 use crate::error::{Error, Result};
 use nalgebra::{Isometry3, Matrix3, Matrix3xX, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3};
 use std::ptr::NonNull;
@@ -76,10 +76,9 @@ impl Simulation {
     /// Allocates the state for `model` and resets it to the reference pose.
     pub fn new(model: Model) -> Result<Simulation> {
         let mut out = std::ptr::null_mut();
-        let mut err = ErrBuf::new();
         // SAFETY: valid model; `out` receives a new mjData that we own.
-        let code = unsafe { sys::bp_make_data(model.as_ptr(), &mut out, err.ptr(), err.len()) };
-        check("mj_makeData", code, &err)?;
+        let code = unsafe { sys::bp_make_data(model.as_ptr(), &mut out) };
+        check("mj_makeData", code)?;
         let data = NonNull::new(out).ok_or_else(|| Error::Mujoco {
             call: "mj_makeData",
             message: "returned NULL".into(),
@@ -116,20 +115,11 @@ impl Simulation {
             ));
         }
         other.ensure_valid()?;
-        let mut err = ErrBuf::new();
         // SAFETY: both data blocks are valid and were allocated for models of
         // identical sizes (checked above); `self.data` is exclusively ours.
-        let code = unsafe {
-            sys::bp_copy_data(
-                self.data.as_ptr(),
-                self.model.as_ptr(),
-                other.data.as_ptr(),
-                err.ptr(),
-                err.len(),
-            )
-        };
+        let code = unsafe { sys::bp_copy_data(self.data.as_ptr(), self.model.as_ptr(), other.data.as_ptr()) };
         self.poisoned = code != 0;
-        check("mj_copyData", code, &err)?;
+        check("mj_copyData", code)?;
         self.seen_warnings = other.seen_warnings;
         Ok(())
     }
@@ -162,11 +152,10 @@ impl Simulation {
     /// qpos/qvel/qacc/ctrl); MuJoCo then has already reset the state.
     pub fn step(&mut self) -> Result<()> {
         self.ensure_valid()?;
-        let mut err = ErrBuf::new();
         // SAFETY: model and data are valid and belong together; exclusive access.
-        let code = unsafe { sys::bp_step(self.model.as_ptr(), self.data.as_ptr(), err.ptr(), err.len()) };
+        let code = unsafe { sys::bp_step(self.model.as_ptr(), self.data.as_ptr()) };
         self.poisoned = code != 0;
-        check("mj_step", code, &err)?;
+        check("mj_step", code)?;
         self.check_warnings()
     }
 
@@ -178,22 +167,19 @@ impl Simulation {
     /// Recomputes all derived quantities for the current state (`mj_forward`).
     pub fn forward(&mut self) -> Result<()> {
         self.ensure_valid()?;
-        let mut err = ErrBuf::new();
         // SAFETY: as in `step`.
-        let code = unsafe { sys::bp_forward(self.model.as_ptr(), self.data.as_ptr(), err.ptr(), err.len()) };
+        let code = unsafe { sys::bp_forward(self.model.as_ptr(), self.data.as_ptr()) };
         self.poisoned = code != 0;
-        check("mj_forward", code, &err)?;
+        check("mj_forward", code)?;
         self.check_warnings()
     }
 
     /// Resets the state to the model's reference configuration (`mj_resetData`)
     /// and recomputes kinematics. Also clears an earlier MuJoCo error.
     pub fn reset(&mut self) -> Result<()> {
-        let mut err = ErrBuf::new();
         // SAFETY: as in `step`; mj_resetData also resets MuJoCo's stack pointer.
-        let code =
-            unsafe { sys::bp_reset_data(self.model.as_ptr(), self.data.as_ptr(), err.ptr(), err.len()) };
-        check("mj_resetData", code, &err)?;
+        let code = unsafe { sys::bp_reset_data(self.model.as_ptr(), self.data.as_ptr()) };
+        check("mj_resetData", code)?;
         self.poisoned = false;
         self.seen_warnings = [0; Warning::ALL.len()];
         self.forward()
@@ -395,7 +381,6 @@ impl Simulation {
         }
         let mut jacp = vec![0.0; 3 * nv];
         let mut jacr = vec![0.0; 3 * nv];
-        let mut err = ErrBuf::new();
         // SAFETY: buffers hold 3*nv numbers each as mj_jacSite requires; the
         // site index is in range (checked above).
         let code = unsafe {
@@ -405,11 +390,9 @@ impl Simulation {
                 jacp.as_mut_ptr(),
                 jacr.as_mut_ptr(),
                 s.index() as i32,
-                err.ptr(),
-                err.len(),
             )
         };
-        check("mj_jacSite", code, &err)?;
+        check("mj_jacSite", code)?;
         // MuJoCo writes row-major 3 × nv.
         Ok((Matrix3xX::from_row_slice(&jacp), Matrix3xX::from_row_slice(&jacr)))
     }

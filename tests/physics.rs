@@ -1,0 +1,224 @@
+//! Physics sanity checks that need no recording: stability errors,
+//! determinism, free flight, drag, balls coming to rest in and beside cups,
+//! and the grasp weld.
+
+use beerpong::Error;
+use beerpong::mujoco::Simulation;
+use beerpong::scene::{BallKind, NUM_CUPS, Scene};
+use beerpong::scoring::cup_containing;
+use nalgebra::Vector3;
+
+const G: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
+
+fn ball_speed(scene: &Scene, i: usize) -> f64 {
+    let da = scene.sim.model().joint_dof_adr(scene.ids.balls[i].joint);
+    let v = &scene.sim.qvel()[da..da + 3];
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+#[test]
+fn an_unstable_setting_is_an_instability_error_not_nan() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("stiff.xml");
+    std::fs::write(
+        &path,
+        r#"<mujoco><option timestep="0.05" integrator="Euler"/><worldbody>
+             <body><joint name="j" type="hinge" axis="0 1 0" stiffness="1e8" springref="1"/>
+               <geom type="capsule" fromto="0 0 0 0.2 0 0" size="0.01" mass="0.001"/></body>
+           </worldbody></mujoco>"#,
+    )
+    .unwrap();
+    let mut sim = Simulation::from_xml(&path).unwrap();
+    let mut outcome = None;
+    for _ in 0..10_000 {
+        if let Err(e) = sim.step() {
+            outcome = Some(e);
+            break;
+        }
+        assert!(
+            sim.qpos().iter().chain(sim.qvel()).all(|x| x.is_finite()),
+            "NaN leaked"
+        );
+    }
+    let err = outcome.expect("the stiff spring must diverge");
+    assert!(matches!(err, Error::Instability { .. }), "{err:?}");
+    assert!(sim.qpos().iter().all(|x| x.is_finite()));
+}
+
+fn run_2000_steps(scene: &mut Scene) -> (Vec<f64>, Vec<f64>) {
+    let rim = scene.sim.site_pose(scene.ids.cups[2].rim).translation.vector;
+    scene.place_ball(0, rim + Vector3::new(0.01, 0.0, 0.3)).unwrap();
+    scene.set_ball_velocity(1, Vector3::new(0.5, 0.1, 0.0));
+    for step in 0..2000 {
+        let t = step as f64 * 1e-3;
+        for (k, &a) in scene.ids.arm_actuators.iter().enumerate() {
+            scene.sim.ctrl_mut()[a.index()] = 0.3 * (t * (1.0 + k as f64)).sin();
+        }
+        scene.sim.step().unwrap();
+    }
+    (scene.sim.qpos().to_vec(), scene.sim.qvel().to_vec())
+}
+
+#[test]
+fn two_runs_from_the_same_state_are_bitwise_equal() {
+    let mut a = Scene::load(BallKind::Seed).unwrap();
+    let mut b = Scene::load(BallKind::Seed).unwrap();
+    let ra = run_2000_steps(&mut a);
+    let rb = run_2000_steps(&mut b);
+    assert!(ra.0.iter().zip(&rb.0).all(|(x, y)| x.to_bits() == y.to_bits()));
+    assert!(ra.1.iter().zip(&rb.1).all(|(x, y)| x.to_bits() == y.to_bits()));
+    // Also on two threads at once, one simulation each.
+    let handles: Vec<_> = (0..2)
+        .map(|_| {
+            std::thread::spawn(|| {
+                let mut s = Scene::load(BallKind::Seed).unwrap();
+                run_2000_steps(&mut s)
+            })
+        })
+        .collect();
+    for h in handles {
+        let r = h.join().unwrap();
+        assert!(r.0.iter().zip(&ra.0).all(|(x, y)| x.to_bits() == y.to_bits()));
+    }
+    // And after reset, the same simulation reproduces itself.
+    a.sim.reset().unwrap();
+    let rc = run_2000_steps(&mut a);
+    assert!(rc.0.iter().zip(&ra.0).all(|(x, y)| x.to_bits() == y.to_bits()));
+}
+
+/// Launches ball 0 from `p0` with `v0` and records its position each step.
+fn flight(kind: BallKind, air: bool, p0: Vector3<f64>, v0: Vector3<f64>, steps: usize) -> Vec<Vector3<f64>> {
+    let mut scene = Scene::load(kind).unwrap();
+    if !air {
+        let opt = scene.sim.model_mut().opt_mut();
+        opt.density = 0.0;
+        opt.viscosity = 0.0;
+    }
+    scene.place_ball(0, p0).unwrap();
+    scene.set_ball_velocity(0, v0);
+    (0..steps)
+        .map(|_| {
+            scene.sim.step().unwrap();
+            scene.sim.forward().unwrap();
+            scene.true_ball_position(0)
+        })
+        .collect()
+}
+
+#[test]
+fn free_flight_without_air_follows_the_parabola() {
+    let p0 = Vector3::new(0.8, 0.0, 1.5);
+    let v0 = Vector3::new(1.2, 0.3, 1.0);
+    for kind in [BallKind::Seed, BallKind::Pingpong] {
+        let path = flight(kind, false, p0, v0, 500);
+        for (i, p) in path.iter().enumerate() {
+            let t = (i + 1) as f64 * 1e-3;
+            let exact = p0 + v0 * t + 0.5 * G * t * t;
+            assert!(
+                (p - exact).norm() < 1e-6,
+                "{kind:?} t = {t}: off by {}",
+                (p - exact).norm()
+            );
+        }
+    }
+}
+
+#[test]
+fn with_air_the_ball_falls_short_of_the_parabola() {
+    let p0 = Vector3::new(0.3, 0.0, 0.6);
+    let v0 = Vector3::new(3.0, 0.0, 1.5);
+    for (kind, min_short) in [(BallKind::Seed, 0.002), (BallKind::Pingpong, 0.02)] {
+        let vacuum = flight(kind, false, p0, v0, 500);
+        let air = flight(kind, true, p0, v0, 500);
+        let (pv, pa) = (vacuum.last().unwrap(), air.last().unwrap());
+        let short = pv.x - pa.x;
+        assert!(short > min_short, "{kind:?}: only {short} m short with drag");
+    }
+}
+
+#[test]
+fn a_ball_dropped_above_a_cup_comes_to_rest_inside_it() {
+    for kind in [BallKind::Seed, BallKind::Pingpong] {
+        for k in 0..NUM_CUPS {
+            let mut scene = Scene::load(kind).unwrap();
+            let rim = scene.sim.site_pose(scene.ids.cups[k].rim).translation.vector;
+            scene
+                .place_ball(0, rim + Vector3::new(0.005, -0.004, 0.3))
+                .unwrap();
+            scene.sim.step_n(2500).unwrap();
+            scene.sim.forward().unwrap();
+            let p = scene.true_ball_position(0);
+            assert_eq!(
+                cup_containing(&scene, &p),
+                Some(k),
+                "{kind:?} cup {k}: ball at {p:?}"
+            );
+            assert!(ball_speed(&scene, 0) < 0.01, "{kind:?} cup {k}: still moving");
+        }
+    }
+}
+
+#[test]
+fn a_ball_dropped_beside_the_cups_rests_on_the_table() {
+    for kind in [BallKind::Seed, BallKind::Pingpong] {
+        let mut scene = Scene::load(kind).unwrap();
+        let rim = scene.sim.site_pose(scene.ids.cups[3].rim).translation.vector;
+        scene
+            .place_ball(0, Vector3::new(rim.x, rim.y - 0.15, 0.3))
+            .unwrap();
+        scene.sim.step_n(4000).unwrap();
+        scene.sim.forward().unwrap();
+        let p = scene.true_ball_position(0);
+        assert_eq!(cup_containing(&scene, &p), None, "{kind:?}: {p:?}");
+        assert!(
+            (p.z - kind.radius()).abs() < 2e-3,
+            "{kind:?}: on the table top, z = {}",
+            p.z
+        );
+    }
+}
+
+#[test]
+fn the_weld_holds_the_ball_with_the_hand_and_releases_it() {
+    for kind in [BallKind::Seed, BallKind::Pingpong] {
+        let mut scene = Scene::load(kind).unwrap();
+        // Lift the ball to the grip point of the zero pose.
+        let grip = scene.sim.site_pose(scene.ids.grip).translation.vector;
+        scene.place_ball(0, grip).unwrap();
+        scene.attach_ball(0).unwrap();
+        assert!(scene.sim.model().equality_active(scene.ids.grasp));
+        let rel0 = scene.sim.body_pose(scene.ids.hand).inverse()
+            * nalgebra::Point3::from(scene.true_ball_position(0));
+        // Swing the base and wrist for half a second.
+        for _ in 0..500 {
+            scene.sim.ctrl_mut()[scene.ids.arm_actuators[0].index()] = 1.5;
+            scene.sim.ctrl_mut()[scene.ids.arm_actuators[4].index()] = 2.0;
+            scene.sim.step().unwrap();
+        }
+        scene.sim.forward().unwrap();
+        let rel = scene.sim.body_pose(scene.ids.hand).inverse()
+            * nalgebra::Point3::from(scene.true_ball_position(0));
+        assert!(
+            (rel - rel0).norm() < 1e-3,
+            "{kind:?}: slipped {} m",
+            (rel - rel0).norm()
+        );
+        let moved = (scene.true_ball_position(0) - grip).norm();
+        assert!(moved > 0.1, "{kind:?}: ball went with the hand ({moved} m)");
+        // Release: the ball leaves the hand.
+        scene.release_ball(0).unwrap();
+        assert!(!scene.sim.model().equality_active(scene.ids.grasp));
+        scene.sim.ctrl_mut().fill(0.0);
+        for f in scene.ids.finger_actuators {
+            scene.sim.ctrl_mut()[f.index()] = -0.45; // open
+        }
+        scene.sim.step_n(300).unwrap();
+        scene.sim.forward().unwrap();
+        let rel = scene.sim.body_pose(scene.ids.hand).inverse()
+            * nalgebra::Point3::from(scene.true_ball_position(0));
+        assert!(
+            (rel - rel0).norm() > 0.05,
+            "{kind:?}: ball still in hand after release"
+        );
+    }
+}
