@@ -3,8 +3,9 @@
 
 use crate::demo;
 use crate::info::ModelInfo;
-use crate::mujoco::Model;
-use crate::scene::BallKind;
+use crate::mujoco::{CameraId, Model, Renderer};
+use crate::placement::{self, PlacementConfig};
+use crate::scene::{BallKind, Scene};
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -44,6 +45,26 @@ enum Command {
         seconds: f64,
         #[arg(long)]
         json: bool,
+    },
+    /// Render the scene from a camera to a PNG, after placing the balls for a seed.
+    Render {
+        /// Camera name (`overhead`, `broadcast`, ...).
+        #[arg(long, default_value = "overhead")]
+        camera: String,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(long, value_enum, default_value_t = BallKind::Seed)]
+        ball: BallKind,
+        #[arg(long, default_value_t = 640, value_parser = clap::value_parser!(u32).range(1..=8192))]
+        width: u32,
+        #[arg(long, default_value_t = 480, value_parser = clap::value_parser!(u32).range(1..=8192))]
+        height: u32,
+        /// Output PNG.
+        #[arg(long)]
+        out: PathBuf,
+        /// Also write the depth image (16-bit PNG, millimetres).
+        #[arg(long)]
+        depth: Option<PathBuf>,
     },
 }
 
@@ -98,6 +119,46 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 print!("{}", report.to_text());
             }
         }
+        Command::Render {
+            camera,
+            seed,
+            ball,
+            width,
+            height,
+            out,
+            depth,
+        } => {
+            let mut scene = Scene::load(ball)?;
+            placement::set_up(&mut scene, seed, &PlacementConfig::default())?;
+            let cam = camera_by_name(scene.sim.model(), &camera)?;
+            let mut renderer = Renderer::new(scene.sim.model())?;
+            let (rgb, d) = renderer.render(&scene.sim, cam, width, height, depth.is_some())?;
+            save_png(&rgb, &out)?;
+            if let (Some(path), Some(d)) = (depth, d) {
+                let mm = image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::from_fn(width, height, |x, y| {
+                    image::Luma([(d.get_pixel(x, y)[0] * 1000.0).clamp(0.0, 65535.0) as u16])
+                });
+                mm.save(&path)
+                    .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
+            }
+            eprintln!(
+                "rendered {width}x{height} from `{camera}` with {}",
+                renderer.gl_description()
+            );
+        }
     }
     Ok(())
+}
+
+/// Looks a camera up; an unknown name lists the cameras there are.
+fn camera_by_name(model: &Model, name: &str) -> anyhow::Result<CameraId> {
+    model.camera(name).map_err(|_| {
+        let names: Vec<_> = model.cameras().filter_map(|c| model.name(c)).collect();
+        anyhow::anyhow!("no camera named `{name}`; cameras: {}", names.join(", "))
+    })
+}
+
+fn save_png(img: &image::RgbImage, path: &std::path::Path) -> anyhow::Result<()> {
+    img.save(path)
+        .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))
 }

@@ -10,6 +10,7 @@ pub mod demo;
 pub mod error;
 pub mod info;
 pub mod mujoco;
+pub mod placement;
 pub mod scene;
 pub mod scoring;
 

@@ -18,8 +18,10 @@
 //! thread-local, installed per call by the shim), every mutation goes through
 //! `&mut self`, and `&self` methods only read. Run one `Simulation` per thread.
 
+mod gl;
 mod ids;
 mod model;
+mod render;
 mod simulation;
 #[allow(
     non_upper_case_globals,
@@ -34,8 +36,10 @@ pub mod sys {
     include!(concat!(env!("OUT_DIR"), "/mujoco_sys.rs"));
 }
 
+pub use gl::{GlBackend, GlContext};
 pub use ids::{ActuatorId, BodyId, CameraId, ElementId, EqualityId, GeomId, JointId, SiteId};
 pub use model::{JointKind, Model};
+pub use render::{DepthImage, Renderer};
 pub use simulation::{Simulation, Warning};
 
 use crate::error::{Error, Result};

@@ -238,6 +238,13 @@ impl Model {
         (g.offwidth.max(0) as u32, g.offheight.max(0) as u32)
     }
 
+    /// Near and far clipping distances in metres (`vis.map` × `stat.extent`).
+    pub fn depth_range(&self) -> (f64, f64) {
+        let m = self.raw();
+        let extent = m.stat.extent;
+        (m.vis.map.znear as f64 * extent, m.vis.map.zfar as f64 * extent)
+    }
+
     /// Joint kind.
     pub fn joint_kind(&self, j: JointId) -> JointKind {
         let m = self.raw();

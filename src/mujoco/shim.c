@@ -153,3 +153,26 @@ int bp_jac_site(const mjModel* m, const mjData* d, mjtNum* jacp, mjtNum* jacr, i
   GUARDED(mj_jacSite(m, d, jacp, jacr, site));
   return failed;
 }
+
+int bp_make_scene(const mjModel* m, mjvScene* scn, int maxgeom) {
+  GUARDED(mjv_makeScene(m, scn, maxgeom));
+  return failed;
+}
+
+int bp_make_context(const mjModel* m, mjrContext* con, int fontscale) {
+  GUARDED(mjr_makeContext(m, con, fontscale));
+  return failed;
+}
+
+int bp_render_offscreen(const mjModel* m, mjData* d, const mjvOption* opt, mjvCamera* cam,
+                        mjvScene* scn, mjrContext* con, int width, int height,
+                        unsigned char* rgb, float* depth) {
+  mjrRect viewport = {0, 0, width, height};
+  GUARDED(
+    mjv_updateScene(m, d, opt, NULL, cam, mjCAT_ALL, scn);
+    mjr_setBuffer(mjFB_OFFSCREEN, con);
+    mjr_render(viewport, scn, con);
+    mjr_readPixels(rgb, depth, viewport, con)
+  );
+  return failed;
+}

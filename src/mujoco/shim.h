@@ -31,4 +31,14 @@ int bp_forward(const mjModel* m, mjData* d);
 int bp_reset_data(const mjModel* m, mjData* d);
 int bp_jac_site(const mjModel* m, const mjData* d, mjtNum* jacp, mjtNum* jacr, int site);
 
+// Rendering (needs a current OpenGL context on the calling thread).
+int bp_make_scene(const mjModel* m, mjvScene* scn, int maxgeom);
+int bp_make_context(const mjModel* m, mjrContext* con, int fontscale);
+// Updates the scene from (m, d) for a fixed camera, renders into the
+// offscreen buffer and reads back `width` x `height` pixels (bottom row
+// first); `depth` may be NULL.
+int bp_render_offscreen(const mjModel* m, mjData* d, const mjvOption* opt, mjvCamera* cam,
+                        mjvScene* scn, mjrContext* con, int width, int height,
+                        unsigned char* rgb, float* depth);
+
 #endif

@@ -134,6 +134,10 @@ impl Simulation {
         &mut self.model
     }
 
+    pub(crate) fn data_ptr(&self) -> *const sys::mjData {
+        self.data.as_ptr()
+    }
+
     fn data(&self) -> &sys::mjData {
         // SAFETY: `data` is a live mjData owned by `self`.
         unsafe { self.data.as_ref() }

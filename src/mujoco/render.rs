@@ -1,0 +1,193 @@
+//! Offscreen rendering of a [`Simulation`] through MuJoCo's renderer.
+
+use super::gl::GlContext;
+use super::ids::CameraId;
+use super::model::Model;
+use super::simulation::Simulation;
+use super::{check, sys};
+use crate::error::{Error, Result};
+use image::{ImageBuffer, Luma, RgbImage};
+
+/// Depth image in metres along the camera axis.
+pub type DepthImage = ImageBuffer<Luma<f32>, Vec<f32>>;
+
+/// Owns MuJoCo's visual scene, options and rendering context (and the GL
+/// context they live in). Dropping it frees them in order, with the GL
+/// context current.
+///
+/// Not `Send`: an OpenGL context is bound to the thread that made it
+/// current, and MuJoCo's `mjrContext` holds that context's objects. Create
+/// one renderer per thread that renders.
+pub struct Renderer {
+    scene: Box<sys::mjvScene>,
+    option: Box<sys::mjvOption>,
+    context: Box<sys::mjrContext>,
+    gl: GlContext,
+    /// Size of the offscreen framebuffer (from the model's `<visual><global>`).
+    max_size: (u32, u32),
+    /// Fingerprint of the model the context was made for.
+    layout: (usize, usize, usize),
+    depth_range: (f64, f64),
+}
+
+impl Renderer {
+    /// Makes a GL context (see [`GlContext::new`]) and MuJoCo's rendering
+    /// context for `model`.
+    pub fn new(model: &Model) -> Result<Renderer> {
+        Renderer::with_context(model, GlContext::new()?)
+    }
+
+    /// As [`Renderer::new`], with a given GL context.
+    pub fn with_context(model: &Model, mut gl: GlContext) -> Result<Renderer> {
+        gl.make_current()?;
+        let mut scene: Box<sys::mjvScene> = Box::default();
+        let mut option: Box<sys::mjvOption> = Box::default();
+        let mut context: Box<sys::mjrContext> = Box::default();
+        // SAFETY: the structs are valid for writing; the default initialisers
+        // fill them before any other use.
+        unsafe {
+            sys::mjv_defaultScene(scene.as_mut());
+            sys::mjv_defaultOption(option.as_mut());
+            sys::mjr_defaultContext(context.as_mut());
+        }
+        // SAFETY: valid model and scene; the scene owns what it allocates
+        // until mjv_freeScene in Drop.
+        check("mjv_makeScene", unsafe {
+            sys::bp_make_scene(model.as_ptr(), scene.as_mut(), 4000)
+        })?;
+        // SAFETY: a GL context is current on this thread (made current above).
+        let code = unsafe {
+            sys::bp_make_context(
+                model.as_ptr(),
+                context.as_mut(),
+                sys::mjtFontScale__mjFONTSCALE_100 as i32,
+            )
+        };
+        if let Err(e) = check("mjr_makeContext", code) {
+            // SAFETY: free what was made; freeing a default context is a no-op.
+            unsafe {
+                sys::mjr_freeContext(context.as_mut());
+                sys::mjv_freeScene(scene.as_mut());
+            }
+            return Err(e);
+        }
+        let max_size = (context.offWidth.max(0) as u32, context.offHeight.max(0) as u32);
+        if max_size.0 == 0 || max_size.1 == 0 {
+            return Err(Error::Invalid("MuJoCo made no offscreen framebuffer".into()));
+        }
+        Ok(Renderer {
+            scene,
+            option,
+            context,
+            gl,
+            max_size,
+            layout: (model.ngeom(), model.ncam(), model.nbody()),
+            depth_range: model.depth_range(),
+        })
+    }
+
+    /// What drives the GL context.
+    pub fn gl_description(&self) -> &str {
+        &self.gl.description
+    }
+
+    /// Largest image size this renderer can produce.
+    pub fn max_size(&self) -> (u32, u32) {
+        self.max_size
+    }
+
+    /// Renders `sim` from a fixed camera: an RGB image with row 0 at the top,
+    /// and optionally the depth in metres.
+    pub fn render(
+        &mut self,
+        sim: &Simulation,
+        camera: CameraId,
+        width: u32,
+        height: u32,
+        with_depth: bool,
+    ) -> Result<(RgbImage, Option<DepthImage>)> {
+        let m = sim.model();
+        if (m.ngeom(), m.ncam(), m.nbody()) != self.layout {
+            return Err(Error::Invalid("renderer was made for a different model".into()));
+        }
+        if camera.index() >= m.ncam() {
+            return Err(Error::Invalid(format!(
+                "camera index {} out of range",
+                camera.index()
+            )));
+        }
+        let (mw, mh) = self.max_size;
+        if width == 0 || height == 0 || width > mw || height > mh {
+            return Err(Error::Invalid(format!(
+                "image size {width}x{height} outside 1x1..{mw}x{mh} (the model's offscreen buffer, <visual><global offwidth offheight>)"
+            )));
+        }
+        self.gl.make_current()?;
+        let mut cam = sys::mjvCamera::default();
+        // SAFETY: `cam` is valid for writing.
+        unsafe { sys::mjv_defaultCamera(&mut cam) };
+        cam.type_ = sys::mjtCamera__mjCAMERA_FIXED as i32;
+        cam.fixedcamid = camera.index() as i32;
+        let (w, h) = (width as usize, height as usize);
+        let mut rgb = vec![0u8; w * h * 3];
+        let mut depth = if with_depth { vec![0f32; w * h] } else { Vec::new() };
+        let depth_ptr = if with_depth {
+            depth.as_mut_ptr()
+        } else {
+            std::ptr::null_mut()
+        };
+        // SAFETY: model, data, options, camera, scene and context are valid
+        // and made for this model (layout checked above); the GL context is
+        // current; the pixel buffers hold w*h*3 bytes and w*h floats.
+        // mjv_updateScene takes mjData* but only reads it.
+        let code = unsafe {
+            sys::bp_render_offscreen(
+                m.as_ptr(),
+                sim.data_ptr().cast_mut(),
+                self.option.as_ref(),
+                &mut cam,
+                self.scene.as_mut(),
+                self.context.as_mut(),
+                width as i32,
+                height as i32,
+                rgb.as_mut_ptr(),
+                depth_ptr,
+            )
+        };
+        check("mjr_render", code)?;
+        // OpenGL's rows run bottom-up; images run top-down.
+        let mut flipped = vec![0u8; rgb.len()];
+        for (dst, src) in flipped.chunks_exact_mut(w * 3).zip(rgb.chunks_exact(w * 3).rev()) {
+            dst.copy_from_slice(src);
+        }
+        let image = RgbImage::from_raw(width, height, flipped)
+            .ok_or_else(|| Error::Invalid("pixel buffer size mismatch".into()))?;
+        let depth_image = if with_depth {
+            let (near, far) = self.depth_range;
+            let mut out = vec![0f32; w * h];
+            for (dst, src) in out.chunks_exact_mut(w).zip(depth.chunks_exact(w).rev()) {
+                for (d, &z) in dst.iter_mut().zip(src) {
+                    // Invert the perspective depth mapping of [near, far] to metres.
+                    *d = (near / (1.0 - z as f64 * (1.0 - near / far))) as f32;
+                }
+            }
+            DepthImage::from_raw(width, height, out)
+        } else {
+            None
+        };
+        Ok((image, depth_image))
+    }
+}
+
+impl Drop for Renderer {
+    fn drop(&mut self) {
+        // The GL objects must be freed with their context current.
+        let _ = self.gl.make_current();
+        // SAFETY: both were made in `with_context` and are freed once; the GL
+        // context (dropped after this, as a later field) is current.
+        unsafe {
+            sys::mjr_freeContext(self.context.as_mut());
+            sys::mjv_freeScene(self.scene.as_mut());
+        }
+    }
+}

@@ -1,0 +1,91 @@
+//! The seeded ball-placement generator shared by every command and episode.
+//!
+//! `--seed S` puts the balls at random spots on the table, on the robot's
+//! side, inside the UR3's reach for a top-down grasp, apart from each other
+//! and clear of the robot and the cups. ChaCha8 keeps the sequence identical
+//! on every machine.
+
+use crate::error::{Error, Result};
+use crate::scene::{BallKind, NUM_BALLS, Scene};
+use nalgebra::Vector3;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Where balls may be placed, in the robot base frame.
+#[derive(Debug, Clone, Copy)]
+pub struct PlacementConfig {
+    /// Horizontal distance from the base axis (m): the top-down grasp's reach.
+    pub min_radius: f64,
+    pub max_radius: f64,
+    /// Bearing from +x (towards the cups), radians, symmetric.
+    pub max_bearing: f64,
+    /// Free gap between the balls' surfaces (m).
+    pub min_gap: f64,
+}
+
+impl Default for PlacementConfig {
+    fn default() -> Self {
+        PlacementConfig {
+            min_radius: 0.22,
+            max_radius: 0.38,
+            max_bearing: 65f64.to_radians(),
+            min_gap: 0.04,
+        }
+    }
+}
+
+/// Ball centres for `seed`, resting on the table top.
+pub fn ball_positions(seed: u64, ball: BallKind, cfg: &PlacementConfig) -> Result<[Vector3<f64>; NUM_BALLS]> {
+    if !(cfg.min_radius > 0.0 && cfg.max_radius > cfg.min_radius && cfg.max_bearing > 0.0) {
+        return Err(Error::Invalid(format!("bad placement region {cfg:?}")));
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let r = ball.radius();
+    let mut out = [Vector3::zeros(); NUM_BALLS];
+    for i in 0..NUM_BALLS {
+        let mut tries = 0;
+        out[i] = loop {
+            tries += 1;
+            if tries > 10_000 {
+                return Err(Error::Invalid(
+                    "cannot place the balls apart in the region".into(),
+                ));
+            }
+            // Uniform over the annular sector's area.
+            let u: f64 = rng.random_range(0.0..1.0);
+            let rho = (cfg.min_radius.powi(2) + u * (cfg.max_radius.powi(2) - cfg.min_radius.powi(2))).sqrt();
+            let phi: f64 = rng.random_range(-cfg.max_bearing..cfg.max_bearing);
+            let p = Vector3::new(rho * phi.cos(), rho * phi.sin(), r);
+            if out[..i].iter().all(|q| (p - q).norm() >= 2.0 * r + cfg.min_gap) {
+                break p;
+            }
+        };
+    }
+    Ok(out)
+}
+
+/// Arm pose at the start of an episode: upright, out of the overhead
+/// camera's view of the placement region.
+pub const HOME_POSE: [f64; 6] = [
+    0.0,
+    -std::f64::consts::FRAC_PI_2,
+    0.0,
+    -std::f64::consts::FRAC_PI_2,
+    0.0,
+    0.0,
+];
+
+/// World set-up for an episode: reset, arm at home, balls placed for `seed`.
+pub fn set_up(scene: &mut Scene, seed: u64, cfg: &PlacementConfig) -> Result<[Vector3<f64>; NUM_BALLS]> {
+    scene.sim.reset()?;
+    let joints = scene.ids.arm_joints;
+    for (j, q) in joints.iter().zip(HOME_POSE) {
+        let adr = scene.sim.model().joint_qpos_adr(*j);
+        scene.sim.qpos_mut()[adr] = q;
+    }
+    let positions = ball_positions(seed, scene.ball_kind, cfg)?;
+    for (i, p) in positions.iter().enumerate() {
+        scene.place_ball(i, *p)?;
+    }
+    Ok(positions)
+}
