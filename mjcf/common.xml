@@ -10,7 +10,7 @@
     <global offwidth="1280" offheight="960" fovy="45"/>
     <quality shadowsize="4096" offsamples="4"/>
     <map znear="0.01" zfar="20"/>
-    <headlight ambient="0.35 0.35 0.35" diffuse="0.45 0.45 0.45" specular="0.05 0.05 0.05"/>
+    <headlight ambient="0.3 0.3 0.3" diffuse="0.15 0.15 0.15" specular="0.02 0.02 0.02"/>
   </visual>
   <default>
     <!-- Collision masks (contype, conaffinity); a pair collides when one's

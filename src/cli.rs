@@ -4,8 +4,10 @@
 use crate::demo;
 use crate::info::ModelInfo;
 use crate::mujoco::{CameraId, Model, Renderer};
+use crate::perception::detect_report;
 use crate::placement::{self, PlacementConfig};
 use crate::scene::{BallKind, Scene};
+use crate::vision::{self, DetectorConfig};
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -65,6 +67,23 @@ enum Command {
         /// Also write the depth image (16-bit PNG, millimetres).
         #[arg(long)]
         depth: Option<PathBuf>,
+    },
+    /// Place the balls for a seed, find them in the overhead image, and
+    /// compare with the simulator's ground truth.
+    Detect {
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(long, value_enum, default_value_t = BallKind::Seed)]
+        ball: BallKind,
+        #[arg(long, default_value_t = 640, value_parser = clap::value_parser!(u32).range(1..=8192))]
+        width: u32,
+        #[arg(long, default_value_t = 480, value_parser = clap::value_parser!(u32).range(1..=8192))]
+        height: u32,
+        /// Write the image with each detected ball circled.
+        #[arg(long)]
+        annotate: Option<PathBuf>,
+        #[arg(long)]
+        json: bool,
     },
 }
 
@@ -145,6 +164,40 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 "rendered {width}x{height} from `{camera}` with {}",
                 renderer.gl_description()
             );
+        }
+        Command::Detect {
+            seed,
+            ball,
+            width,
+            height,
+            annotate,
+            json,
+        } => {
+            let mut scene = Scene::load(ball)?;
+            let mut renderer = Renderer::new(scene.sim.model())?;
+            let cfg = DetectorConfig::default();
+            let (report, frame, dets) = detect_report(&mut scene, &mut renderer, seed, width, height, &cfg)?;
+            if let Some(path) = annotate {
+                save_png(&vision::annotate(&frame.image, &dets), &path)?;
+            }
+            if json {
+                println!("{}", serde_json::to_string(&report)?);
+            } else {
+                for (i, b) in report.balls.iter().enumerate() {
+                    let t = b.truth;
+                    match (b.detected, b.error_mm) {
+                        (Some(d), Some(e)) => println!(
+                            "ball {i}: true ({:.4}, {:.4}, {:.4}) detected ({:.4}, {:.4}, {:.4}) error {e:.3} mm",
+                            t[0], t[1], t[2], d[0], d[1], d[2]
+                        ),
+                        _ => println!("ball {i}: true ({:.4}, {:.4}, {:.4}) not found", t[0], t[1], t[2]),
+                    }
+                }
+                println!(
+                    "false positives {}, render {:.1} ms, detect {:.2} ms",
+                    report.false_positives, report.render_ms, report.detect_ms
+                );
+            }
         }
     }
     Ok(())

@@ -10,8 +10,10 @@ pub mod demo;
 pub mod error;
 pub mod info;
 pub mod mujoco;
+pub mod perception;
 pub mod placement;
 pub mod scene;
 pub mod scoring;
+pub mod vision;
 
 pub use error::{Error, Result};

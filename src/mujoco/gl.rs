@@ -94,6 +94,33 @@ fn no_gl(what: &str, e: impl std::fmt::Display) -> Error {
 /// MuJoCo's own GL loader finds the functions of the current context. GL
 /// libraries are never unloaded: MuJoCo keeps pointers into them.
 fn open_global(names: &'static [&'static str]) -> Result<&'static Library> {
+    open_cached(names, RTLD_NOW | RTLD_GLOBAL)
+}
+
+/// Opens a library without exporting its symbols: for probing a back end
+/// that may fail, so that MuJoCo's loader does not pick it up afterwards.
+fn open_local(names: &'static [&'static str]) -> Result<&'static Library> {
+    open_cached(names, RTLD_NOW | libloading::os::unix::RTLD_LOCAL)
+}
+
+/// Re-opens an already loaded library with its symbols made global.
+fn promote_global(names: &'static [&'static str]) {
+    for name in names {
+        // SAFETY: the library is already loaded (RTLD_NOLOAD); this only
+        // changes the visibility of its symbols.
+        if let Ok(lib) = unsafe { Library::open(Some(*name), RTLD_NOW | RTLD_GLOBAL | libc_noload()) } {
+            std::mem::forget(lib);
+            return;
+        }
+    }
+}
+
+/// `RTLD_NOLOAD` (glibc value; not exported by libloading).
+const fn libc_noload() -> i32 {
+    0x0004
+}
+
+fn open_cached(names: &'static [&'static str], flags: i32) -> Result<&'static Library> {
     use std::collections::HashMap;
     use std::sync::{Mutex, OnceLock};
     static OPENED: OnceLock<Mutex<HashMap<&'static str, &'static Library>>> = OnceLock::new();
@@ -102,17 +129,17 @@ fn open_global(names: &'static [&'static str]) -> Result<&'static Library> {
     if let Some(lib) = map.get(names[0]) {
         return Ok(lib);
     }
-    let lib: &'static Library = Box::leak(Box::new(open_library(names)?));
+    let lib: &'static Library = Box::leak(Box::new(open_library(names, flags)?));
     map.insert(names[0], lib);
     Ok(lib)
 }
 
-fn open_library(names: &[&str]) -> Result<Library> {
+fn open_library(names: &[&str], flags: i32) -> Result<Library> {
     let mut last = String::new();
     for name in names {
         // SAFETY: loading a system GL library runs its initialisers, which
         // have no preconditions on our side.
-        match unsafe { Library::open(Some(*name), RTLD_NOW | RTLD_GLOBAL) } {
+        match unsafe { Library::open(Some(*name), flags) } {
             Ok(lib) => return Ok(lib),
             Err(e) => last = e.to_string(),
         }
@@ -166,7 +193,8 @@ impl GlContext {
         type QueryDevices = unsafe extern "C" fn(i32, *mut EglDevice, *mut i32) -> u32;
         type QueryDeviceString = unsafe extern "C" fn(EglDevice, i32) -> *const c_char;
         type PlatformDisplay = unsafe extern "C" fn(u32, *mut c_void, *const i32) -> EglDisplay;
-        let lib = open_global(&["libEGL.so.1", "libEGL.so"])?;
+        const EGL_NAMES: &[&str] = &["libEGL.so.1", "libEGL.so"];
+        let lib = open_local(EGL_NAMES)?;
         // SAFETY: each type matches the EGL 1.5 prototype of the symbol.
         let (
             get_proc,
@@ -338,6 +366,7 @@ impl GlContext {
                 // SAFETY: NUL-terminated string owned by EGL.
                 unsafe { CStr::from_ptr(vendor) }.to_string_lossy().into_owned()
             };
+            promote_global(EGL_NAMES);
             return Ok(GlContext {
                 inner: Inner::Egl(Egl {
                     display,

@@ -1,0 +1,13 @@
+//! Perception: finding the balls in the overhead camera's image.
+//!
+//! [`hsv`] converts colours as OpenCV does, [`blobs`] labels connected
+//! components, [`detector`] filters blobs and locates balls, [`camera`] is
+//! the pinhole model that turns pixels into table coordinates.
+
+pub mod blobs;
+pub mod camera;
+pub mod detector;
+pub mod hsv;
+
+pub use camera::PinholeCamera;
+pub use detector::{Detection, Detections, DetectorConfig, Rejection, annotate, detect_balls};

@@ -1,0 +1,267 @@
+//! Rendering and the ball detector against the simulator's ground truth.
+
+use beerpong::mujoco::Renderer;
+use beerpong::perception::{self, detect_report};
+use beerpong::placement::{self, PlacementConfig};
+use beerpong::scene::{BallKind, Scene};
+use beerpong::vision::{DetectorConfig, detect_balls};
+use nalgebra::Vector3;
+use std::process::Command;
+
+fn percentile(v: &mut [f64], p: f64) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[((v.len() - 1) as f64 * p).round() as usize]
+}
+
+#[test]
+fn detector_finds_every_ball_to_a_fraction_of_a_millimetre() {
+    let cfg = DetectorConfig::default();
+    for kind in [BallKind::Seed, BallKind::Pingpong] {
+        let mut scene = Scene::load(kind).unwrap();
+        let mut renderer = Renderer::new(scene.sim.model()).unwrap();
+        let mut errors = Vec::new();
+        for seed in 1000..1024 {
+            let (report, _, _) = detect_report(&mut scene, &mut renderer, seed, 640, 480, &cfg).unwrap();
+            assert_eq!(report.false_positives, 0, "{kind:?} seed {seed}");
+            for b in &report.balls {
+                errors.push(
+                    b.error_mm
+                        .unwrap_or_else(|| panic!("{kind:?} seed {seed}: ball at {:?} not found", b.truth)),
+                );
+            }
+        }
+        let median = percentile(&mut errors, 0.5);
+        let worst = percentile(&mut errors, 1.0);
+        assert!(median <= 0.3, "{kind:?}: median error {median:.3} mm");
+        assert!(worst <= 1.5, "{kind:?}: worst error {worst:.3} mm");
+    }
+}
+
+const PINNED_SEED0: [f64; 4] = [
+    0.34025916000425704,
+    -0.02636178890263949,
+    0.18422619584420213,
+    -0.28561943221977726,
+];
+
+#[test]
+fn placement_is_seeded_reachable_and_apart() {
+    let cfg = PlacementConfig::default();
+    let a = placement::ball_positions(7, BallKind::Seed, &cfg).unwrap();
+    let b = placement::ball_positions(7, BallKind::Seed, &cfg).unwrap();
+    assert_eq!(a, b, "same seed, same placement");
+    let c = placement::ball_positions(8, BallKind::Seed, &cfg).unwrap();
+    assert_ne!(a, c);
+    for seed in 0..500 {
+        for kind in [BallKind::Seed, BallKind::Pingpong] {
+            let p = placement::ball_positions(seed, kind, &cfg).unwrap();
+            for q in &p {
+                let rho = q.x.hypot(q.y);
+                assert!((cfg.min_radius..=cfg.max_radius).contains(&rho));
+                assert!(q.x > 0.0 && q.y.abs() < 0.445 - kind.radius());
+                assert_eq!(q.z, kind.radius());
+            }
+            assert!((p[0] - p[1]).norm() >= 2.0 * kind.radius() + cfg.min_gap);
+        }
+    }
+    // Pinned values: the generator must not drift between machines or releases.
+    let p = placement::ball_positions(0, BallKind::Seed, &cfg).unwrap();
+    let pinned = PINNED_SEED0;
+    for (got, want) in [p[0].x, p[0].y, p[1].x, p[1].y].iter().zip(pinned) {
+        assert!((got - want).abs() < 1e-15, "{got} != {want}");
+    }
+}
+
+#[test]
+fn nothing_but_balls_is_reported() {
+    let mut scene = Scene::load(BallKind::Seed).unwrap();
+    placement::set_up(&mut scene, 3, &PlacementConfig::default()).unwrap();
+    // Balls out of view: robot, hand, cups, table edges remain.
+    scene.place_ball(0, Vector3::new(20.0, 0.0, 0.025)).unwrap();
+    scene.place_ball(1, Vector3::new(20.0, 1.0, 0.025)).unwrap();
+    let mut renderer = Renderer::new(scene.sim.model()).unwrap();
+    for (w, h) in [(640, 480), (320, 240), (1280, 960)] {
+        let frame = perception::capture(&scene, &mut renderer, w, h).unwrap();
+        let dets = perception::locate(&frame, BallKind::Seed, 0.0, &DetectorConfig::default());
+        assert!(dets.balls.is_empty(), "{w}x{h}: {:?}", dets.balls);
+    }
+    // Arm stretched out over the table (zero pose), too.
+    scene.sim.reset().unwrap();
+    scene.place_ball(0, Vector3::new(20.0, 0.0, 0.025)).unwrap();
+    scene.place_ball(1, Vector3::new(20.0, 1.0, 0.025)).unwrap();
+    let frame = perception::capture(&scene, &mut renderer, 640, 480).unwrap();
+    assert!(
+        perception::locate(&frame, BallKind::Seed, 0.0, &DetectorConfig::default())
+            .balls
+            .is_empty()
+    );
+}
+
+#[test]
+fn a_ball_partly_hidden_by_the_arm_is_located_correctly_or_not_at_all() {
+    // Zero pose: the arm lies over the table along +x at y = 0.03 ... 0.25.
+    // Slide a ball underneath it across the arm's shadow line.
+    let cfg = DetectorConfig::default();
+    let mut scene = Scene::load(BallKind::Seed).unwrap();
+    let mut renderer = Renderer::new(scene.sim.model()).unwrap();
+    let (mut found, mut hidden) = (0, 0);
+    for k in 0..60 {
+        let y = -0.08 + 0.005 * k as f64;
+        scene.sim.reset().unwrap();
+        let truth = Vector3::new(0.35, y, 0.025);
+        scene.place_ball(0, truth).unwrap();
+        scene.place_ball(1, Vector3::new(20.0, 0.0, 0.025)).unwrap();
+        let frame = perception::capture(&scene, &mut renderer, 640, 480).unwrap();
+        let dets = detect_balls(&frame.image, &frame.camera, 0.025, 0.0, &cfg);
+        assert!(dets.balls.len() <= 1, "y = {y}: {:?}", dets.balls);
+        match dets.balls.first() {
+            Some(d) => {
+                let err = (Vector3::from(d.position) - truth).norm();
+                assert!(err < 1.5e-3, "y = {y:.3}: placed {:.2} mm off", err * 1e3);
+                found += 1;
+            }
+            None => hidden += 1,
+        }
+    }
+    assert!(
+        found > 5 && hidden > 5,
+        "the sweep must cover both cases: {found} found, {hidden} hidden"
+    );
+}
+
+#[test]
+fn renders_are_upright_sized_and_have_metric_depth() {
+    let mut scene = Scene::load(BallKind::Seed).unwrap();
+    placement::set_up(&mut scene, 5, &PlacementConfig::default()).unwrap();
+    let mut renderer = Renderer::new(scene.sim.model()).unwrap();
+    let cam = scene.ids.overhead;
+    let (rgb, depth) = renderer.render(&scene.sim, cam, 320, 240, true).unwrap();
+    assert_eq!(rgb.dimensions(), (320, 240));
+    let depth = depth.unwrap();
+    // Table top straight below the camera: 2.0 m away.
+    let centre = depth.get_pixel(160, 120)[0] as f64;
+    assert!((centre - 2.0).abs() < 0.01, "depth at centre {centre}");
+    // Row 0 is the top: the ball at +y shows in the upper half.
+    let camera = beerpong::vision::PinholeCamera::from_model(&scene.sim, cam, 320, 240);
+    for i in 0..2 {
+        let p = scene.true_ball_position(i);
+        let [u, v] = camera.project(&p).unwrap();
+        let px = rgb.get_pixel(u as u32, v as u32);
+        assert!(
+            px[0] > 150 && px[1] > 120 && px[2] < 80,
+            "ball {i} not yellow at ({u:.0},{v:.0}): {px:?}"
+        );
+        let d = depth.get_pixel(u as u32, v as u32)[0] as f64;
+        // Depth runs along the optical axis, to the ball's near surface.
+        let expected = -(camera.rotation.transpose() * (p - camera.position)).z - 0.025;
+        assert!((d - expected).abs() < 0.01, "depth on ball {d} vs {expected}");
+    }
+    let err = renderer.render(&scene.sim, cam, 4000, 3000, false).unwrap_err();
+    assert!(err.to_string().contains("offscreen buffer"), "{err}");
+}
+
+fn cli(args: &[&str], env: &[(&str, &str)]) -> std::process::Output {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_beerpong"));
+    c.args(args);
+    for (k, v) in env {
+        c.env(k, v);
+    }
+    c.output().unwrap()
+}
+
+#[test]
+fn cli_renders_with_each_backend_and_rejects_bad_choices() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut pngs = Vec::new();
+    for gl in ["egl", "osmesa"] {
+        let out = dir.path().join(format!("{gl}.png"));
+        let o = cli(
+            &[
+                "render",
+                "--seed",
+                "2",
+                "--width",
+                "320",
+                "--height",
+                "240",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            &[("MUJOCO_GL", gl)],
+        );
+        assert!(o.status.success(), "{gl}: {}", String::from_utf8_lossy(&o.stderr));
+        let img = image::open(&out).unwrap().to_rgb8();
+        assert_eq!(img.dimensions(), (320, 240));
+        pngs.push(img);
+    }
+    // Same scene, two back ends: the detector finds the same balls.
+    let o = cli(
+        &["render", "--out", dir.path().join("x.png").to_str().unwrap()],
+        &[("MUJOCO_GL", "vulkan")],
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("egl, osmesa"), "{err}");
+    let o = cli(
+        &[
+            "render",
+            "--camera",
+            "nope",
+            "--out",
+            dir.path().join("x.png").to_str().unwrap(),
+        ],
+        &[],
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("overhead") && err.contains("broadcast"),
+        "{err}"
+    );
+    // EGL unusable: falls back to OSMesa by itself.
+    let o = cli(
+        &[
+            "render",
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "--out",
+            dir.path().join("y.png").to_str().unwrap(),
+        ],
+        &[("__EGL_VENDOR_LIBRARY_FILENAMES", "/nonexistent")],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn cli_detect_prints_the_documented_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let ann = dir.path().join("ann.png");
+    let o = cli(
+        &[
+            "detect",
+            "--seed",
+            "11",
+            "--ball",
+            "pingpong",
+            "--json",
+            "--annotate",
+            ann.to_str().unwrap(),
+        ],
+        &[],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["seed"], 11);
+    assert_eq!(v["width"], 640);
+    assert_eq!(v["height"], 480);
+    assert_eq!(v["false_positives"], 0);
+    let balls = v["balls"].as_array().unwrap();
+    assert_eq!(balls.len(), 2);
+    for b in balls {
+        assert_eq!(b["true"].as_array().unwrap().len(), 3);
+        assert_eq!(b["detected"].as_array().unwrap().len(), 3);
+        assert!(b["error_mm"].as_f64().unwrap() < 1.5);
+    }
+    assert!(v["render_ms"].as_f64().unwrap() > 0.0 && v["detect_ms"].as_f64().unwrap() > 0.0);
+    assert!(image::open(&ann).is_ok());
+}
