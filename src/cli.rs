@@ -4,7 +4,7 @@
 use crate::demo;
 use crate::info::ModelInfo;
 use crate::mujoco::{CameraId, Model, Renderer};
-use crate::perception::detect_report;
+use crate::perception::{self, detect_report};
 use crate::placement::{self, PlacementConfig};
 use crate::scene::{BallKind, Scene};
 use crate::vision::{self, DetectorConfig};
@@ -82,6 +82,26 @@ enum Command {
         /// Write the image with each detected ball circled.
         #[arg(long)]
         annotate: Option<PathBuf>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Detector accuracy over many seeds: found, false positives, error percentiles.
+    DetectEval {
+        /// Number of seeds.
+        #[arg(long, default_value_t = 500, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+        seeds: u64,
+        /// First seed.
+        #[arg(long, default_value_t = 0)]
+        seed_base: u64,
+        #[arg(long, value_enum, default_value_t = BallKind::Seed)]
+        ball: BallKind,
+        #[arg(long, default_value_t = 640, value_parser = clap::value_parser!(u32).range(1..=8192))]
+        width: u32,
+        #[arg(long, default_value_t = 480, value_parser = clap::value_parser!(u32).range(1..=8192))]
+        height: u32,
+        /// Save each frame as PNG plus `truth.jsonl` here (for benches/).
+        #[arg(long)]
+        frames: Option<PathBuf>,
         #[arg(long)]
         json: bool,
     },
@@ -164,6 +184,64 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 "rendered {width}x{height} from `{camera}` with {}",
                 renderer.gl_description()
             );
+        }
+        Command::DetectEval {
+            seeds,
+            seed_base,
+            ball,
+            width,
+            height,
+            frames,
+            json,
+        } => {
+            let mut scene = Scene::load(ball)?;
+            let mut renderer = Renderer::new(scene.sim.model())?;
+            let cfg = DetectorConfig::default();
+            let mut truth_lines = String::new();
+            if let Some(dir) = &frames {
+                std::fs::create_dir_all(dir)
+                    .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", dir.display()))?;
+            }
+            let bar = indicatif::ProgressBar::new(seeds);
+            let mut reports = Vec::new();
+            for seed in seed_base..seed_base + seeds {
+                let (report, frame, _) = detect_report(&mut scene, &mut renderer, seed, width, height, &cfg)?;
+                if let Some(dir) = &frames {
+                    let file = format!("{:?}_{width}x{height}_{seed:06}.png", ball).to_lowercase();
+                    save_png(&frame.image, &dir.join(&file))?;
+                    let truth = perception::frame_truth(&scene, &frame, file, seed);
+                    truth_lines.push_str(&serde_json::to_string(&truth)?);
+                    truth_lines.push('\n');
+                }
+                reports.push(report);
+                bar.inc(1);
+            }
+            bar.finish_and_clear();
+            if let Some(dir) = &frames {
+                let path = dir.join("truth.jsonl");
+                std::fs::write(&path, truth_lines)
+                    .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
+            }
+            let s = perception::DetectSummary::from_reports(ball, &reports);
+            if json {
+                println!("{}", serde_json::to_string(&s)?);
+            } else {
+                println!(
+                    "{:?} ball, {}x{}, {} seeds: {}/{} balls found, {} false positives, error median {:.3} mm, p95 {:.3} mm, worst {:.3} mm; render {:.1} ms, detect {:.2} ms per frame",
+                    s.ball,
+                    s.width,
+                    s.height,
+                    s.seeds,
+                    s.found,
+                    s.balls,
+                    s.false_positives,
+                    s.median_error_mm,
+                    s.p95_error_mm,
+                    s.worst_error_mm,
+                    s.mean_render_ms,
+                    s.mean_detect_ms
+                );
+            }
         }
         Command::Detect {
             seed,

@@ -120,3 +120,81 @@ pub fn table_top_z(scene: &Scene) -> f64 {
     let top = scene.sim.geom_pose(scene.ids.table_top).translation.vector.z;
     top + scene.sim.model().geom_size(scene.ids.table_top)[2]
 }
+
+/// Accuracy of the detector over many seeds (`beerpong detect-eval`).
+#[derive(Debug, Clone, Serialize)]
+pub struct DetectSummary {
+    pub ball: BallKind,
+    pub width: u32,
+    pub height: u32,
+    pub seeds: usize,
+    pub balls: usize,
+    pub found: usize,
+    pub false_positives: usize,
+    pub median_error_mm: f64,
+    pub p95_error_mm: f64,
+    pub worst_error_mm: f64,
+    pub mean_render_ms: f64,
+    pub mean_detect_ms: f64,
+}
+
+impl DetectSummary {
+    pub fn from_reports(ball: BallKind, reports: &[DetectReport]) -> DetectSummary {
+        let mut errors: Vec<f64> = reports
+            .iter()
+            .flat_map(|r| r.balls.iter().filter_map(|b| b.error_mm))
+            .collect();
+        errors.sort_by(f64::total_cmp);
+        let pick = |p: f64| {
+            if errors.is_empty() {
+                f64::NAN
+            } else {
+                errors[((errors.len() - 1) as f64 * p).round() as usize]
+            }
+        };
+        let n = reports.len().max(1) as f64;
+        DetectSummary {
+            ball,
+            width: reports.first().map_or(0, |r| r.width),
+            height: reports.first().map_or(0, |r| r.height),
+            seeds: reports.len(),
+            balls: reports.iter().map(|r| r.balls.len()).sum(),
+            found: errors.len(),
+            false_positives: reports.iter().map(|r| r.false_positives).sum(),
+            median_error_mm: pick(0.5),
+            p95_error_mm: pick(0.95),
+            worst_error_mm: pick(1.0),
+            mean_render_ms: reports.iter().map(|r| r.render_ms).sum::<f64>() / n,
+            mean_detect_ms: reports.iter().map(|r| r.detect_ms).sum::<f64>() / n,
+        }
+    }
+}
+
+/// Ground truth of one saved frame, for benchmarks against other detectors:
+/// where each ball's silhouette centroid lies in the image.
+#[derive(Debug, Clone, Serialize)]
+pub struct FrameTruth {
+    pub file: String,
+    pub seed: u64,
+    pub ball: BallKind,
+    pub centroids_px: Vec<[f64; 2]>,
+    pub areas_px: Vec<f64>,
+}
+
+/// Ground-truth silhouette centroids and areas of the balls in a frame.
+pub fn frame_truth(scene: &Scene, frame: &CameraFrame, file: String, seed: u64) -> FrameTruth {
+    let r = scene.ball_kind.radius();
+    let truths: Vec<_> = (0..crate::scene::NUM_BALLS)
+        .map(|i| scene.true_ball_position(i))
+        .collect();
+    FrameTruth {
+        file,
+        seed,
+        ball: scene.ball_kind,
+        centroids_px: truths
+            .iter()
+            .filter_map(|t| frame.camera.sphere_centroid(t, r))
+            .collect(),
+        areas_px: truths.iter().map(|t| frame.camera.sphere_area(t, r)).collect(),
+    }
+}

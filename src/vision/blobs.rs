@@ -79,6 +79,21 @@ impl Acc {
         self.sxy += fx * fy;
         self.syy += fy * fy;
     }
+    fn blob(&self) -> Blob {
+        let n = self.n as f64;
+        let (cx, cy) = (self.sx / n, self.sy / n);
+        Blob {
+            area: self.n as u32,
+            centroid: [cx, cy],
+            moments: [
+                self.sxx / n - cx * cx,
+                self.sxy / n - cx * cy,
+                self.syy / n - cy * cy,
+            ],
+            bbox: self.bbox,
+        }
+    }
+
     fn merge(&mut self, o: &Acc) {
         if o.n == 0 {
             return;
@@ -166,20 +181,64 @@ pub fn connected_components(mask: &GrayImage) -> Vec<Blob> {
         let r = find(&mut parent, l);
         roots[r as usize].merge(&acc[l as usize]);
     }
-    roots
-        .iter()
-        .filter(|a| a.n > 0)
-        .map(|a| {
-            let n = a.n as f64;
-            let (cx, cy) = (a.sx / n, a.sy / n);
-            Blob {
-                area: a.n as u32,
-                centroid: [cx, cy],
-                moments: [a.sxx / n - cx * cx, a.sxy / n - cx * cy, a.syy / n - cy * cy],
-                bbox: a.bbox,
+    roots.iter().filter(|a| a.n > 0).map(Acc::blob).collect()
+}
+
+/// The 8-connected components of the pixels for which `inside(x, y)` holds
+/// that contain at least one pixel of the grid with spacing `stride`.
+///
+/// Only the grid is tested up front; components are then grown by flood fill
+/// at full resolution, testing each pixel at most once. A blob at least
+/// `stride` pixels across in both directions always contains a grid pixel,
+/// so for such blobs the result equals [`connected_components`] on the full
+/// mask, at a fraction of the cost when blobs are small and few.
+pub fn sparse_components(
+    width: u32,
+    height: u32,
+    stride: u32,
+    mut inside: impl FnMut(u32, u32) -> bool,
+) -> Vec<Blob> {
+    const UNKNOWN: u8 = 0;
+    const IN: u8 = 1;
+    const OUT: u8 = 2;
+    const DONE: u8 = 3;
+    let (w, h) = (width as usize, height as usize);
+    let stride = stride.max(1) as usize;
+    let mut state = vec![UNKNOWN; w * h];
+    let mut stack: Vec<(u32, u32)> = Vec::new();
+    let mut blobs = Vec::new();
+    for gy in (stride / 2..h).step_by(stride) {
+        for gx in (stride / 2..w).step_by(stride) {
+            let i = gy * w + gx;
+            // Grid pixels are tested without touching `state` unless a blob
+            // starts here (or was already grown through here).
+            if state[i] != UNKNOWN || !inside(gx as u32, gy as u32) {
+                continue;
             }
-        })
-        .collect()
+            let mut acc = Acc::default();
+            state[i] = DONE;
+            stack.push((gx as u32, gy as u32));
+            while let Some((x, y)) = stack.pop() {
+                acc.add(x, y);
+                let (x0, x1) = (x.saturating_sub(1), (x + 1).min(width - 1));
+                let (y0, y1) = (y.saturating_sub(1), (y + 1).min(height - 1));
+                for ny in y0..=y1 {
+                    for nx in x0..=x1 {
+                        let j = ny as usize * w + nx as usize;
+                        if state[j] == UNKNOWN {
+                            state[j] = if inside(nx, ny) { IN } else { OUT };
+                        }
+                        if state[j] == IN {
+                            state[j] = DONE;
+                            stack.push((nx, ny));
+                        }
+                    }
+                }
+            }
+            blobs.push(acc.blob());
+        }
+    }
+    blobs
 }
 
 #[cfg(test)]
@@ -209,5 +268,17 @@ mod tests {
         assert_eq!(blobs[0].bbox, [2, 2, 4, 4]);
         assert_eq!(blobs[1].area, 2);
         assert_eq!(blobs[2].area, 7);
+        // The sparse search finds the same blobs that its grid touches.
+        let mut sparse = sparse_components(20, 10, 1, |x, y| m.get_pixel(x, y)[0] != 0);
+        sparse.sort_by(|a, b| a.centroid[0].total_cmp(&b.centroid[0]));
+        assert_eq!(sparse.len(), 3);
+        for (a, b) in sparse.iter().zip(&blobs) {
+            assert_eq!(a.area, b.area);
+            assert!(
+                (a.centroid[0] - b.centroid[0]).abs() < 1e-12
+                    && (a.centroid[1] - b.centroid[1]).abs() < 1e-12
+            );
+            assert_eq!(a.bbox, b.bbox);
+        }
     }
 }

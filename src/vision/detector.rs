@@ -3,9 +3,9 @@
 //! camera model. Pure Rust; this is the robot's perception and it sees
 //! nothing but the image and the camera's calibration.
 
-use super::blobs::{Blob, connected_components};
+use super::blobs::{Blob, sparse_components};
 use super::camera::PinholeCamera;
-use super::hsv::{HsvRange, mask};
+use super::hsv::{ColourTable, HsvRange};
 use image::RgbImage;
 use nalgebra::Vector3;
 use serde::Serialize;
@@ -34,6 +34,9 @@ pub struct DetectorConfig {
     /// ball also crosses these rings, so a partly hidden ball is reported as
     /// not found instead of being located from the visible part.
     pub min_clear_surround: f64,
+    /// Spacing of the search grid in pixels: blobs narrower than this may be
+    /// missed (a ball is at least 6 px across at 320 x 240).
+    pub search_stride: u32,
 }
 
 impl Default for DetectorConfig {
@@ -53,6 +56,7 @@ impl Default for DetectorConfig {
                 upper: [95, 255, 255],
             },
             min_clear_surround: 0.95,
+            search_stride: 2,
         }
     }
 }
@@ -94,9 +98,17 @@ pub fn detect_balls(
     table_z: f64,
     cfg: &DetectorConfig,
 ) -> Detections {
-    let m = mask(img, &cfg.colour);
+    // Balls are several pixels across at any supported resolution, so a
+    // search grid of `stride` finds them all without thresholding every pixel.
+    let stride = cfg.search_stride.max(1);
+    let (w, raw) = (img.width() as usize, img.as_raw());
+    let table = ColourTable::for_range(&cfg.colour);
+    let inside = |x: u32, y: u32| {
+        let i = 3 * (y as usize * w + x as usize);
+        table.contains(raw[i], raw[i + 1], raw[i + 2])
+    };
     let mut out = Detections::default();
-    for blob in connected_components(&m) {
+    for blob in sparse_components(img.width(), img.height(), stride, inside) {
         match judge(&blob, img, camera, radius, table_z, cfg) {
             Ok(d) => out.balls.push(d),
             Err(r) => out.rejected.push((blob, r)),

@@ -8,33 +8,39 @@ use image::{GrayImage, RgbImage};
 const SHIFT: u32 = 12;
 const HALF: i32 = 1 << (SHIFT - 1);
 
-/// Fixed-point reciprocal tables, as OpenCV builds them.
-struct Tables {
-    sdiv: [i32; 256],
-    hdiv: [i32; 256],
+/// `n / d` rounded half to even (OpenCV's cvRound on the exact quotient).
+const fn div_round_even(n: i64, d: i64) -> i32 {
+    let (q, r) = (n / d, n % d);
+    (if 2 * r > d || (2 * r == d && q % 2 == 1) {
+        q + 1
+    } else {
+        q
+    }) as i32
 }
 
-fn tables() -> &'static Tables {
-    static T: std::sync::OnceLock<Tables> = std::sync::OnceLock::new();
-    T.get_or_init(|| {
-        let mut sdiv = [0; 256];
-        let mut hdiv = [0; 256];
-        for i in 1..256 {
-            sdiv[i] = ((255u32 << SHIFT) as f64 / i as f64).round() as i32;
-            hdiv[i] = ((180u32 << SHIFT) as f64 / (6.0 * i as f64)).round() as i32;
-        }
-        Tables { sdiv, hdiv }
-    })
+/// Fixed-point reciprocal tables, built as OpenCV builds them, at compile time.
+const fn tables() -> ([i32; 256], [i32; 256]) {
+    let mut sdiv = [0; 256];
+    let mut hdiv = [0; 256];
+    let mut i = 1;
+    while i < 256 {
+        sdiv[i] = div_round_even(255 << SHIFT, i as i64);
+        hdiv[i] = div_round_even(180 << SHIFT, 6 * i as i64);
+        i += 1;
+    }
+    (sdiv, hdiv)
 }
+
+const SDIV: [i32; 256] = tables().0;
+const HDIV: [i32; 256] = tables().1;
 
 /// One pixel's (H, S, V).
 #[inline]
 pub fn rgb_to_hsv(r: u8, g: u8, b: u8) -> [u8; 3] {
-    let t = tables();
     let (r, g, b) = (r as i32, g as i32, b as i32);
     let v = r.max(g).max(b);
     let diff = v - r.min(g).min(b);
-    let s = (diff * t.sdiv[v as usize] + HALF) >> SHIFT;
+    let s = (diff * SDIV[v as usize] + HALF) >> SHIFT;
     let h = if v == r {
         g - b
     } else if v == g {
@@ -42,7 +48,7 @@ pub fn rgb_to_hsv(r: u8, g: u8, b: u8) -> [u8; 3] {
     } else {
         r - g + 4 * diff
     };
-    let mut h = (h * t.hdiv[diff as usize] + HALF) >> SHIFT;
+    let mut h = (h * HDIV[diff as usize] + HALF) >> SHIFT;
     if h < 0 {
         h += 180;
     }
@@ -60,6 +66,61 @@ impl HsvRange {
     #[inline]
     pub fn contains(&self, hsv: [u8; 3]) -> bool {
         (0..3).all(|i| self.lower[i] <= hsv[i] && hsv[i] <= self.upper[i])
+    }
+
+    /// Whether an RGB pixel's HSV lies in the box; skips the hue when value
+    /// or saturation already rule the pixel out.
+    #[inline]
+    pub fn contains_rgb(&self, r: u8, g: u8, b: u8) -> bool {
+        let v = r.max(g).max(b);
+        if v < self.lower[2] || v > self.upper[2] {
+            return false;
+        }
+        self.contains(rgb_to_hsv(r, g, b))
+    }
+}
+
+/// An exact lookup table for one [`HsvRange`]: one bit per 24-bit RGB
+/// colour (2 MiB), built once per range and process (about 50 ms) and then
+/// shared, so classifying a pixel costs one memory read.
+pub struct ColourTable {
+    bits: Vec<u64>,
+}
+
+impl ColourTable {
+    fn build(range: &HsvRange) -> ColourTable {
+        let mut bits = vec![0u64; 1 << 18];
+        for r in 0..=255u8 {
+            for g in 0..=255u8 {
+                let base = (r as usize) << 16 | (g as usize) << 8;
+                for b in 0..=255u8 {
+                    if range.contains_rgb(r, g, b) {
+                        let i = base | b as usize;
+                        bits[i >> 6] |= 1 << (i & 63);
+                    }
+                }
+            }
+        }
+        ColourTable { bits }
+    }
+
+    /// The shared table for `range`.
+    pub fn for_range(range: &HsvRange) -> std::sync::Arc<ColourTable> {
+        use std::sync::{Arc, Mutex};
+        static TABLES: Mutex<Vec<(HsvRange, Arc<ColourTable>)>> = Mutex::new(Vec::new());
+        let mut tables = TABLES.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some((_, t)) = tables.iter().find(|(r, _)| r == range) {
+            return t.clone();
+        }
+        let t = Arc::new(ColourTable::build(range));
+        tables.push((*range, t.clone()));
+        t
+    }
+
+    #[inline]
+    pub fn contains(&self, r: u8, g: u8, b: u8) -> bool {
+        let i = (r as usize) << 16 | (g as usize) << 8 | b as usize;
+        self.bits[i >> 6] >> (i & 63) & 1 != 0
     }
 }
 
@@ -90,5 +151,25 @@ mod tests {
         assert_eq!(rgb_to_hsv(0, 0, 0), [0, 0, 0]);
         // Magenta wraps to the top of the hue circle.
         assert_eq!(rgb_to_hsv(255, 0, 255), [150, 255, 255]);
+    }
+
+    #[test]
+    fn the_table_agrees_with_the_conversion() {
+        let range = HsvRange {
+            lower: [15, 120, 60],
+            upper: [35, 255, 255],
+        };
+        let t = ColourTable::for_range(&range);
+        for r in (0..=255u8).step_by(3) {
+            for g in (0..=255u8).step_by(5) {
+                for b in (0..=255u8).step_by(7) {
+                    assert_eq!(
+                        t.contains(r, g, b),
+                        range.contains(rgb_to_hsv(r, g, b)),
+                        "{r} {g} {b}"
+                    );
+                }
+            }
+        }
     }
 }
