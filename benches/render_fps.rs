@@ -11,7 +11,9 @@ use std::time::Instant;
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
-    let num = |i: usize, d: u32| -> anyhow::Result<u32> { Ok(args.get(i).map(|s| s.parse()).transpose()?.unwrap_or(d)) };
+    let num = |i: usize, d: u32| -> anyhow::Result<u32> {
+        Ok(args.get(i).map(|s| s.parse()).transpose()?.unwrap_or(d))
+    };
     let (w, h, frames) = (num(0, 640)?, num(1, 480)?, num(2, 100)?);
     let mut scene = Scene::load(BallKind::Seed)?;
     placement::set_up(&mut scene, 1, &PlacementConfig::default())?;
@@ -31,6 +33,9 @@ fn main() -> anyhow::Result<()> {
         scene.sim.step_n(33 * frames as usize)?;
         t.elapsed().as_secs_f64()
     };
-    println!("{desc}: {w}x{h}: {:.1} frames/s (render only)", frames as f64 / (secs - step_secs).max(1e-9));
+    println!(
+        "{desc}: {w}x{h}: {:.1} frames/s (render only)",
+        frames as f64 / (secs - step_secs).max(1e-9)
+    );
     Ok(())
 }

@@ -9,6 +9,7 @@ pub mod cli;
 pub mod demo;
 pub mod error;
 pub mod info;
+pub mod kinematics;
 pub mod mujoco;
 pub mod perception;
 pub mod placement;
