@@ -2,6 +2,12 @@
      speed limit (rad/s), forcerange the torque limit (N m). Finger position
      servos. -->
 <mujoco>
+  <custom>
+    <!-- Joint acceleration limits (rad/s^2), base to wrist 3. Not on the UR3
+         datasheet: UR's controller defaults (about 800 deg/s^2 for the large
+         joints), with the wrists at 25. The trajectory planner reads them. -->
+    <numeric name="ur3_accel_limit" data="15 15 15 25 25 25"/>
+  </custom>
   <actuator>
     <velocity name="shoulder_pan" joint="shoulder_pan" kv="200" ctrlrange="-3.14159 3.14159" forcerange="-56 56"/>
     <velocity name="shoulder_lift" joint="shoulder_lift" kv="200" ctrlrange="-3.14159 3.14159" forcerange="-56 56"/>

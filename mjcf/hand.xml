@@ -6,8 +6,8 @@
 <mujoco>
   <body name="hand" pos="0 0.082 0">
     <geom name="palm" type="cylinder" size="0.042 0.015" pos="0 0.015 0" euler="1.5708 0 0" mass="0.35" rgba="0.15 0.15 0.17 1"/>
-    <geom name="palm_cap" type="cylinder" size="0.034 0.004" pos="0 0.032 0" euler="1.5708 0 0" mass="0.03" rgba="0.3 0.3 0.33 1"/>
-    <site name="grip" pos="0 0.059 0" size="0.005" rgba="1 0 1 0.5"/>
+    <geom name="palm_cap" type="cylinder" size="0.034 0.003" pos="0 0.027 0" euler="1.5708 0 0" mass="0.03" rgba="0.3 0.3 0.33 1"/>
+    <site name="grip" pos="0 0.059 0" size="0.005" rgba="1 0 1 0.5" group="3"/>
     <body name="finger_1" pos="0.00000 0.03 -0.03300" axisangle="0 1 0 1.57080" childclass="finger">
       <joint name="finger_1" axis="0 0 1"/>
       <geom name="finger_1_proximal" type="capsule" fromto="0 0 0 0 0.032 0" size="0.0075" mass="0.03"/>

@@ -32,7 +32,7 @@
                 <joint name="wrist_3" class="wrist" axis="0 1 0" range="-6.2832 6.2832"/>
                 <geom type="cylinder" size="0.032 0.041" pos="0 0.041 0" euler="1.5708 0 0" mass="0.35"/>
                 <!-- End-effector frame M of the seed (Table 1, "End Effector"). -->
-                <site name="ee" pos="0 0.141 0.0535" xyaxes="0 1 0 0 0 -1" size="0.006" rgba="0 0.6 1 0.6"/>
+                <site name="ee" pos="0 0.141 0.0535" xyaxes="0 1 0 0 0 -1" size="0.006" rgba="0 0.6 1 0.6" group="3"/>
                 <include file="hand.xml"/>
               </body>
             </body>

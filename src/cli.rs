@@ -5,8 +5,10 @@ use crate::demo;
 use crate::info::ModelInfo;
 use crate::mujoco::{CameraId, Model, Renderer};
 use crate::perception::{self, detect_report};
+use crate::pick::{self, PickConfig};
 use crate::placement::{self, PlacementConfig};
 use crate::scene::{BallKind, Scene};
+use crate::video::Recorder;
 use crate::vision::{self, DetectorConfig};
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -82,6 +84,29 @@ enum Command {
         /// Write the image with each detected ball circled.
         #[arg(long)]
         annotate: Option<PathBuf>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Detect a ball, reach it, grasp it, lift it.
+    Pick {
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(long, value_enum, default_value_t = BallKind::Seed)]
+        ball: BallKind,
+        /// MP4 of the broadcast camera (30 frames per simulated second).
+        #[arg(long)]
+        video: Option<PathBuf>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Pick success over many seeds.
+    PickEval {
+        #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+        seeds: u64,
+        #[arg(long, default_value_t = 0)]
+        seed_base: u64,
+        #[arg(long, value_enum, default_value_t = BallKind::Seed)]
+        ball: BallKind,
         #[arg(long)]
         json: bool,
     },
@@ -184,6 +209,86 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 "rendered {width}x{height} from `{camera}` with {}",
                 renderer.gl_description()
             );
+        }
+        Command::Pick {
+            seed,
+            ball,
+            video,
+            json,
+        } => {
+            let mut scene = Scene::load(ball)?;
+            let mut renderer = Renderer::new(scene.sim.model())?;
+            let recorder = video
+                .as_deref()
+                .map(|p| Recorder::new(&scene, scene.ids.broadcast, (640, 480), 30, Some(p), None))
+                .transpose()?;
+            let r = pick::run_pick(&mut scene, &mut renderer, seed, &PickConfig::default(), recorder)?;
+            if json {
+                println!("{}", serde_json::to_string(&r)?);
+            } else {
+                println!(
+                    "seed {}: ball at ({:.4}, {:.4}) detected at ({:.4}, {:.4}); grasped {}, lifted {:.3} m, grip error {:.2} mm, peak speed {:.0} % of limit, peak tracking error {:.4} rad, {:.2} s simulated in {:.2} s",
+                    r.seed,
+                    r.ball_true[0],
+                    r.ball_true[1],
+                    r.ball_detected[0],
+                    r.ball_detected[1],
+                    r.grasped,
+                    r.lift_m,
+                    r.ee_error_mm,
+                    100.0 * r.peak_joint_speed_frac.iter().cloned().fold(0.0, f64::max),
+                    r.peak_tracking_error_rad,
+                    r.sim_time_s,
+                    r.wall_time_s
+                );
+            }
+        }
+        Command::PickEval {
+            seeds,
+            seed_base,
+            ball,
+            json,
+        } => {
+            let mut scene = Scene::load(ball)?;
+            let mut renderer = Renderer::new(scene.sim.model())?;
+            let bar = indicatif::ProgressBar::new(seeds);
+            let (mut ok, mut failures) = (0u64, Vec::new());
+            let (mut worst_speed, mut worst_err, mut worst_ee) = (0.0f64, 0.0f64, 0.0f64);
+            for seed in seed_base..seed_base + seeds {
+                match pick::run_pick(&mut scene, &mut renderer, seed, &PickConfig::default(), None) {
+                    Ok(r) => {
+                        if r.grasped {
+                            ok += 1;
+                        } else {
+                            failures.push(format!("seed {seed}: not grasped (lift {:.3} m)", r.lift_m));
+                        }
+                        worst_speed =
+                            worst_speed.max(r.peak_joint_speed_frac.iter().cloned().fold(0.0, f64::max));
+                        worst_err = worst_err.max(r.peak_tracking_error_rad);
+                        worst_ee = worst_ee.max(r.ee_error_mm);
+                    }
+                    Err(e) => failures.push(format!("seed {seed}: {e}")),
+                }
+                bar.inc(1);
+            }
+            bar.finish_and_clear();
+            let summary = serde_json::json!({
+                "ball": ball, "seeds": seeds, "grasped": ok, "success_rate": ok as f64 / seeds as f64,
+                "worst_peak_speed_frac": worst_speed, "worst_tracking_error_rad": worst_err,
+                "worst_ee_error_mm": worst_ee, "failures": failures,
+            });
+            if json {
+                println!("{summary}");
+            } else {
+                println!(
+                    "{ball:?} ball: {ok}/{seeds} picks grasped ({:.1} %); worst peak joint speed {:.0} % of its limit, worst tracking error {worst_err:.4} rad, worst grip error {worst_ee:.2} mm",
+                    100.0 * ok as f64 / seeds as f64,
+                    100.0 * worst_speed
+                );
+                for f in &failures {
+                    println!("  {f}");
+                }
+            }
         }
         Command::DetectEval {
             seeds,

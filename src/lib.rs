@@ -6,15 +6,20 @@
 //! scoring and tests only.
 
 pub mod cli;
+pub mod control;
 pub mod demo;
+pub mod episode;
 pub mod error;
 pub mod info;
 pub mod kinematics;
 pub mod mujoco;
 pub mod perception;
+pub mod pick;
 pub mod placement;
+pub mod robot;
 pub mod scene;
 pub mod scoring;
+pub mod video;
 pub mod vision;
 
 pub use error::{Error, Result};

@@ -77,7 +77,7 @@ pub const HOME_POSE: [f64; 6] = [
 
 /// World set-up for an episode: reset, arm at home, balls placed for `seed`.
 pub fn set_up(scene: &mut Scene, seed: u64, cfg: &PlacementConfig) -> Result<[Vector3<f64>; NUM_BALLS]> {
-    scene.sim.reset()?;
+    scene.reset()?;
     let joints = scene.ids.arm_joints;
     for (j, q) in joints.iter().zip(HOME_POSE) {
         let adr = scene.sim.model().joint_qpos_adr(*j);

@@ -161,6 +161,17 @@ impl Scene {
         Ok(Scene { sim, ids, ball_kind })
     }
 
+    /// Resets the world to the model's reference state, including the model
+    /// fields an episode changes (the grasp weld off, every ball free).
+    pub fn reset(&mut self) -> Result<()> {
+        self.sim.weld_release(self.ids.grasp);
+        for ball in self.ids.balls {
+            let (t, a) = BALL_FREE_MASK;
+            self.sim.model_mut().set_geom_collision(ball.geom, t, a);
+        }
+        self.sim.reset()
+    }
+
     /// Holds ball `i` with the `grasp` weld at its current pose relative to
     /// the hand, and stops the hand's geoms from colliding with it.
     pub fn attach_ball(&mut self, i: usize) -> Result<()> {
@@ -173,6 +184,34 @@ impl Scene {
         let (t, a) = BALL_HELD_MASK;
         self.sim.model_mut().set_geom_collision(ball.geom, t, a);
         Ok(())
+    }
+
+    /// The world's side of the "pseudo grip" (seed): when the hand closes,
+    /// the ball whose centre lies within `tolerance` of the grip point, if
+    /// any, is welded to the hand. Returns its index.
+    pub fn grasp_ball_at_grip(&mut self, tolerance: f64) -> Result<Option<usize>> {
+        self.sim.forward()?;
+        let grip = self.sim.site_pose(self.ids.grip).translation.vector;
+        let nearest = (0..NUM_BALLS)
+            .map(|i| (i, (self.sim.body_position(self.ids.balls[i].body) - grip).norm()))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        match nearest {
+            Some((i, d)) if d <= tolerance => {
+                self.attach_ball(i)?;
+                Ok(Some(i))
+            }
+            _ => Ok(None),
+        }
+    }
+
+    /// The ball the grasp weld holds, if it is on.
+    pub fn held_ball(&self) -> Option<usize> {
+        let m = self.sim.model();
+        if !m.equality_active(self.ids.grasp) {
+            return None;
+        }
+        let (_, _, body2) = m.equality_objects(self.ids.grasp);
+        self.ids.balls.iter().position(|b| b.body.index() == body2)
     }
 
     /// Switches the weld off and lets ball `i` collide with the hand again.

@@ -428,6 +428,26 @@ impl Model {
         self.array_mut(obj2, neq, 1)[e.index()] = body.index() as i32;
     }
 
+    /// The numbers of a `<custom><numeric name=...>` element.
+    pub fn numeric(&self, name: &str) -> Result<&[f64]> {
+        let unknown = || Error::UnknownName {
+            kind: "numeric",
+            name: name.to_owned(),
+        };
+        let c_name = CString::new(name).map_err(|_| unknown())?;
+        // SAFETY: valid model and C string; mj_name2id only reads.
+        let id =
+            unsafe { sys::mj_name2id(self.as_ptr(), sys::mjtObj__mjOBJ_NUMERIC as i32, c_name.as_ptr()) };
+        if id < 0 {
+            return Err(unknown());
+        }
+        let m = self.raw();
+        let id = id as usize;
+        let adr = self.array(m.numeric_adr, m.nnumeric, 1)[id] as usize;
+        let size = self.array(m.numeric_size, m.nnumeric, 1)[id] as usize;
+        Ok(&self.array(m.numeric_data, m.nnumericdata, 1)[adr..adr + size])
+    }
+
     /// Whether two models have the same sizes, so that state can be copied.
     pub fn same_layout(&self, other: &Model) -> bool {
         let (a, b) = (self.raw(), other.raw());

@@ -1,0 +1,223 @@
+//! Picking a ball up, using only what the robot senses: the overhead
+//! camera (detector) and its joint encoders. The simulator's ground truth
+//! appears only in the report, to score the attempt.
+
+use crate::episode::{FINGERS_CLOSED, FINGERS_OPEN, Runner};
+use crate::error::{Error, Result};
+use crate::kinematics::{self, Joints};
+use crate::mujoco::Renderer;
+use crate::perception;
+use crate::placement::{self, PlacementConfig};
+use crate::scene::Scene;
+use crate::vision::DetectorConfig;
+use nalgebra::Vector3;
+use serde::Serialize;
+use std::time::Instant;
+
+/// Parameters of a pick.
+#[derive(Debug, Clone)]
+pub struct PickConfig {
+    /// Overhead image size for detection.
+    pub camera_size: (u32, u32),
+    pub detector: DetectorConfig,
+    /// Height of the grip point above the ball centre before descending (m).
+    pub approach_height: f64,
+    /// Lift after grasping (m).
+    pub lift_height: f64,
+    /// Fraction of the speed and acceleration limits the moves use.
+    pub speed_fraction: f64,
+    /// How far the ball centre may be from the grip point for the hand to hold it (m).
+    pub grasp_tolerance: f64,
+    /// Simulated time to hold the lifted ball before judging the grasp (s).
+    pub hold_time: f64,
+    /// Finger set-point ramp while closing (rad/s).
+    pub finger_close_rate: f64,
+    /// A finger lagging its set-point by this much (rad) touches the ball.
+    pub finger_stall_lag: f64,
+}
+
+impl Default for PickConfig {
+    fn default() -> Self {
+        PickConfig {
+            camera_size: (640, 480),
+            detector: DetectorConfig::default(),
+            approach_height: 0.10,
+            lift_height: 0.15,
+            speed_fraction: 0.6,
+            grasp_tolerance: 0.006,
+            hold_time: 1.0,
+            finger_close_rate: 1.0,
+            finger_stall_lag: 0.03,
+        }
+    }
+}
+
+/// The result of `beerpong pick`.
+#[derive(Debug, Clone, Serialize)]
+pub struct PickReport {
+    pub seed: u64,
+    /// Ground truth of the ball that was targeted (for the report only).
+    pub ball_true: [f64; 3],
+    pub ball_detected: [f64; 3],
+    pub grasped: bool,
+    /// How far the ball rose with the hand (m).
+    pub lift_m: f64,
+    /// Grip point's distance from its planned position at the grasp (mm).
+    pub ee_error_mm: f64,
+    pub peak_joint_speed_frac: Joints,
+    pub peak_tracking_error_rad: f64,
+    pub peak_joint_torque_frac: Joints,
+    pub sim_time_s: f64,
+    pub wall_time_s: f64,
+}
+
+/// What the brain decided to grasp.
+#[derive(Debug, Clone, Copy)]
+pub struct PickPlan {
+    pub target: Vector3<f64>,
+    pub approach: Joints,
+    pub grasp: Joints,
+    pub lift: Joints,
+}
+
+/// Brain: the nearest detected ball and the joint targets to pick it.
+pub fn plan_pick(detected: &[Vector3<f64>], cfg: &PickConfig) -> Result<PickPlan> {
+    let target = *detected
+        .iter()
+        .min_by(|a, b| a.xy().norm().total_cmp(&b.xy().norm()))
+        .ok_or_else(|| Error::Invalid("no ball found in the overhead image".into()))?;
+    let up = |h: f64| target + Vector3::new(0.0, 0.0, h);
+    let approach = kinematics::topdown_ik(&up(cfg.approach_height))?;
+    let grasp = kinematics::topdown_ik(&target)?;
+    let lift = kinematics::topdown_ik(&up(cfg.lift_height))?;
+    Ok(PickPlan {
+        target,
+        approach,
+        grasp,
+        lift,
+    })
+}
+
+/// Looks, plans, reaches the ball and closes the fingers around it.
+pub fn reach_and_close(runner: &mut Runner, renderer: &mut Renderer, cfg: &PickConfig) -> Result<PickPlan> {
+    // Sense: the overhead camera; the arm waits at home, out of view.
+    let (w, h) = cfg.camera_size;
+    let frame = perception::capture(runner.scene, renderer, w, h)?;
+    let table_z = perception::table_top_z(runner.scene);
+    let dets = perception::locate(&frame, runner.scene.ball_kind, table_z, &cfg.detector);
+    let detected: Vec<Vector3<f64>> = dets.balls.iter().map(|d| Vector3::from(d.position)).collect();
+    let plan = plan_pick(&detected, cfg)?;
+    // Act.
+    runner.fingers = FINGERS_OPEN;
+    runner.move_to(plan.approach, cfg.speed_fraction)?;
+    runner.move_to(plan.grasp, cfg.speed_fraction * 0.5)?;
+    runner.wait(0.2)?;
+    close_until_contact(runner, cfg)?;
+    Ok(plan)
+}
+
+/// Closes the fingers gently: each set-point ramps towards closed and stops
+/// where its finger stalls (it lags the set-point, touching the ball), so the
+/// squeeze stays small and a light ball is not squirted out.
+pub fn close_until_contact(runner: &mut Runner, cfg: &PickConfig) -> Result<()> {
+    let dt = runner.scene.sim.model().timestep();
+    let mut stalled = [false; 3];
+    let steps = (1.5 / dt) as usize;
+    for _ in 0..steps {
+        let s = runner.sense();
+        for i in 0..3 {
+            if !stalled[i] {
+                if runner.fingers[i] - s.fingers[i] > cfg.finger_stall_lag {
+                    stalled[i] = true;
+                } else {
+                    runner.fingers[i] =
+                        (runner.fingers[i] + cfg.finger_close_rate * dt).min(FINGERS_CLOSED[i]);
+                }
+            }
+        }
+        if stalled.iter().all(|s| *s) {
+            break;
+        }
+        let q = runner.hold;
+        runner.tick(&q, &[0.0; 6])?;
+    }
+    Ok(())
+}
+
+/// Grasps (the weld takes the ball between the fingers) and lifts.
+pub fn grasp_and_lift(runner: &mut Runner, plan: &PickPlan, cfg: &PickConfig) -> Result<Option<usize>> {
+    let held = runner.scene.grasp_ball_at_grip(cfg.grasp_tolerance)?;
+    runner.move_to(plan.lift, cfg.speed_fraction * 0.5)?;
+    Ok(held)
+}
+
+/// `beerpong pick`: set up the world for `seed`, pick, and score it.
+pub fn run_pick(
+    scene: &mut Scene,
+    renderer: &mut Renderer,
+    seed: u64,
+    cfg: &PickConfig,
+    recorder: Option<crate::video::Recorder>,
+) -> Result<PickReport> {
+    let wall = Instant::now();
+    placement::set_up(scene, seed, &PlacementConfig::default())?;
+    let mut runner = Runner::new(scene, recorder)?;
+    runner.wait(0.1)?;
+    let plan = reach_and_close(&mut runner, renderer, cfg)?;
+    // Evaluation (ground truth): where the grip point really is.
+    runner.scene.sim.forward()?;
+    let actual_grip = runner
+        .scene
+        .sim
+        .site_pose(runner.scene.ids.grip)
+        .translation
+        .vector;
+    let ee_error = (actual_grip - kinematics::grip_position(&plan.grasp)).norm() * 1e3;
+    let held = grasp_and_lift(&mut runner, &plan, cfg)?;
+    let ball_index = held.unwrap_or_else(|| {
+        (0..crate::scene::NUM_BALLS)
+            .min_by(|&a, &b| {
+                let da = (runner.scene.true_ball_position(a) - plan.target).norm();
+                let db = (runner.scene.true_ball_position(b) - plan.target).norm();
+                da.total_cmp(&db)
+            })
+            .unwrap_or(0)
+    });
+    let ball_start =
+        placement::ball_positions(seed, runner.scene.ball_kind, &PlacementConfig::default())?[ball_index];
+    let lifted_z = runner.scene.true_ball_position(ball_index).z;
+    // Hold and check that the ball stays with the hand.
+    let mut max_slip: f64 = 0.0;
+    let dt = runner.scene.sim.model().timestep();
+    let rel0 = rel_to_grip(runner.scene, ball_index);
+    for _ in 0..(cfg.hold_time / dt).round() as usize {
+        runner.wait(dt)?;
+        max_slip = max_slip.max((rel_to_grip(runner.scene, ball_index) - rel0).norm());
+    }
+    let lift = lifted_z - ball_start.z;
+    let grasped = held.is_some() && lift >= 0.1 && max_slip < 0.005;
+    let stats = runner.stats;
+    let sim_time = runner.scene.sim.time();
+    if let Some(r) = runner.recorder.take() {
+        r.finish()?;
+    }
+    Ok(PickReport {
+        seed,
+        ball_true: ball_start.into(),
+        ball_detected: plan.target.into(),
+        grasped,
+        lift_m: lift,
+        ee_error_mm: ee_error,
+        peak_joint_speed_frac: stats.peak_speed_fraction,
+        peak_tracking_error_rad: stats.peak_tracking_error,
+        peak_joint_torque_frac: stats.peak_torque_fraction,
+        sim_time_s: sim_time,
+        wall_time_s: wall.elapsed().as_secs_f64(),
+    })
+}
+
+fn rel_to_grip(scene: &mut Scene, ball: usize) -> Vector3<f64> {
+    let _ = scene.sim.forward();
+    let grip = scene.sim.site_pose(scene.ids.grip);
+    grip.inverse_transform_vector(&(scene.true_ball_position(ball) - grip.translation.vector))
+}
