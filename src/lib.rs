@@ -5,6 +5,7 @@
 //! Ground truth (`Scene::true_ball_position`) is for the world's mechanics,
 //! scoring and tests only.
 
+pub mod ballistics;
 pub mod cli;
 pub mod control;
 pub mod demo;

@@ -34,6 +34,8 @@ pub struct PickConfig {
     pub finger_close_rate: f64,
     /// A finger lagging its set-point by this much (rad) touches the ball.
     pub finger_stall_lag: f64,
+    /// Fingers stop this far (rad) short of touching the ball.
+    pub finger_clearance: f64,
 }
 
 impl Default for PickConfig {
@@ -48,6 +50,7 @@ impl Default for PickConfig {
             hold_time: 1.0,
             finger_close_rate: 1.0,
             finger_stall_lag: 0.03,
+            finger_clearance: 0.02,
         }
     }
 }
@@ -116,23 +119,54 @@ pub fn reach_and_close(runner: &mut Runner, renderer: &mut Renderer, cfg: &PickC
     Ok(plan)
 }
 
-/// Closes the fingers gently: each set-point ramps towards closed and stops
-/// where its finger stalls (it lags the set-point, touching the ball), so the
-/// squeeze stays small and a light ball is not squirted out.
+/// Finger angle (rad) at which a finger just touches a ball of `radius`
+/// centred on the grip point, from the hand's geometry (`mjcf/hand.xml`):
+/// each finger hinges 0.033 m off the hand axis, 0.03 m beyond the flange,
+/// its proximal capsule (radius 7.5 mm) runs 0.032 m along the axis at zero
+/// angle, and the grip point is 0.059 m beyond the flange.
+pub fn finger_contact_angle(radius: f64) -> f64 {
+    const BASE_RADIAL: f64 = 0.033;
+    const BASE_AXIAL: f64 = 0.03;
+    const LENGTH: f64 = 0.032;
+    const CAPSULE: f64 = 0.0075;
+    const GRIP_AXIAL: f64 = 0.059;
+    let gap = |phi: f64| {
+        // Closest point of the finger's axis segment to the grip point, in
+        // the finger's plane (radial, axial); closing moves it inwards.
+        let (dr, da) = (-f64::sin(phi), f64::cos(phi));
+        let s = ((-BASE_RADIAL) * dr + (GRIP_AXIAL - BASE_AXIAL) * da).clamp(0.0, LENGTH);
+        let (cr, ca) = (BASE_RADIAL + s * dr, BASE_AXIAL + s * da);
+        (cr * cr + (ca - GRIP_AXIAL).powi(2)).sqrt() - CAPSULE - radius
+    };
+    let (mut lo, mut hi) = (FINGERS_OPEN[0], FINGERS_CLOSED[0]);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if gap(mid) > 0.0 { lo = mid } else { hi = mid }
+    }
+    lo
+}
+
+/// Closes the fingers gently around a ball of known size: the set-points
+/// ramp to just short of the angle at which each finger would touch the
+/// ball (stopping early where a finger stalls against it). Squeezing would
+/// push a light ball along the tilted fingers, off the grip point, and the
+/// weld would then hold it off-centre, which spoils the throw.
 pub fn close_until_contact(runner: &mut Runner, cfg: &PickConfig) -> Result<()> {
     let dt = runner.scene.sim.model().timestep();
+    let contact = finger_contact_angle(runner.scene.ball_kind.radius()) - cfg.finger_clearance;
     let mut stalled = [false; 3];
-    let steps = (1.5 / dt) as usize;
-    for _ in 0..steps {
+    for _ in 0..(1.5 / dt) as usize {
         let s = runner.sense();
         for i in 0..3 {
-            if !stalled[i] {
-                if runner.fingers[i] - s.fingers[i] > cfg.finger_stall_lag {
-                    stalled[i] = true;
-                } else {
-                    runner.fingers[i] =
-                        (runner.fingers[i] + cfg.finger_close_rate * dt).min(FINGERS_CLOSED[i]);
-                }
+            if stalled[i] {
+                continue;
+            }
+            let lagging = runner.fingers[i] - s.fingers[i] > cfg.finger_stall_lag;
+            let arrived = runner.fingers[i] >= contact && (s.fingers[i] - contact).abs() < 0.005;
+            if lagging || arrived {
+                stalled[i] = true;
+            } else {
+                runner.fingers[i] = (runner.fingers[i] + cfg.finger_close_rate * dt).min(contact);
             }
         }
         if stalled.iter().all(|s| *s) {

@@ -227,6 +227,24 @@ impl Scene {
         Ok(())
     }
 
+    /// The flight model of this scene's ball from the model's nominal
+    /// constants (air, ball size, mass, inertia, fluid coefficients).
+    pub fn flight_model(&self) -> crate::ballistics::FlightModel {
+        let m = self.sim.model();
+        let b = self.ids.balls[0];
+        let fluid = m.geom_fluid(b.geom);
+        crate::ballistics::FlightModel {
+            gravity: nalgebra::Vector3::from(m.opt().gravity),
+            density: m.opt().density,
+            viscosity: m.opt().viscosity,
+            radius: m.geom_size(b.geom)[0],
+            mass: m.body_mass(b.body),
+            inertia: m.body_inertia(b.body)[0],
+            blunt_drag: fluid[1],
+            angular_drag: fluid[3],
+        }
+    }
+
     /// Ground truth: the ball's centre. For the world, scoring and tests only —
     /// never for the robot's brain.
     pub fn true_ball_position(&self, i: usize) -> nalgebra::Vector3<f64> {

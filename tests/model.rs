@@ -108,6 +108,7 @@ fn balls_cups_cameras_and_weld_are_as_specified() {
     let fluid = m.geom_fluid(b.geom);
     assert_eq!(fluid[0], 1.0);
     assert!((fluid[1] - 0.225).abs() < 1e-12);
+    assert_eq!(fluid[2], 0.0, "no slender drag on a sphere");
     assert_eq!(fluid[5], 0.0);
     assert!(m.opt().density > 1.0 && m.opt().viscosity > 0.0);
 

@@ -222,3 +222,39 @@ fn the_weld_holds_the_ball_with_the_hand_and_releases_it() {
         );
     }
 }
+
+#[test]
+fn free_flight_matches_an_independent_integration_of_the_drag_law() {
+    use beerpong::ballistics::BallState;
+    for kind in [BallKind::Seed, BallKind::Pingpong] {
+        let mut scene = Scene::load(kind).unwrap();
+        let model = scene.flight_model();
+        let p0 = Vector3::new(0.2, 0.0, 0.8);
+        let v0 = Vector3::new(3.5, 0.2, 2.0);
+        let w0 = Vector3::new(0.0, 12.0, -4.0);
+        scene.place_ball(0, p0).unwrap();
+        scene.set_ball_velocity(0, v0);
+        let da = scene.sim.model().joint_dof_adr(scene.ids.balls[0].joint);
+        scene.sim.qvel_mut()[da + 3..da + 6].copy_from_slice(w0.as_slice());
+        let mut s = BallState {
+            pos: p0,
+            vel: v0,
+            omega: w0,
+        };
+        let mut worst: f64 = 0.0;
+        for _ in 0..600 {
+            scene.sim.step().unwrap();
+            s = model.step(&s, 1e-3);
+            scene.sim.forward().unwrap();
+            worst = worst.max((scene.true_ball_position(0) - s.pos).norm());
+        }
+        println!("{kind:?}: worst {worst:e}");
+        assert!(
+            worst < 1e-3,
+            "{kind:?}: independent integration off by {worst:e} m"
+        );
+        // And the drag does matter at this scale.
+        let vacuum = p0 + v0 * 0.6 + 0.5 * G * 0.36;
+        assert!((vacuum - s.pos).norm() > 5e-3, "{kind:?}");
+    }
+}
