@@ -157,16 +157,17 @@ pub fn close_until_contact(runner: &mut Runner, cfg: &PickConfig) -> Result<()> 
     let mut stalled = [false; 3];
     for _ in 0..(1.5 / dt) as usize {
         let s = runner.sense();
-        for i in 0..3 {
-            if stalled[i] {
+        for (i, done) in stalled.iter_mut().enumerate() {
+            if *done {
                 continue;
             }
-            let lagging = runner.fingers[i] - s.fingers[i] > cfg.finger_stall_lag;
-            let arrived = runner.fingers[i] >= contact && (s.fingers[i] - contact).abs() < 0.005;
+            let set = &mut runner.fingers[i];
+            let lagging = *set - s.fingers[i] > cfg.finger_stall_lag;
+            let arrived = *set >= contact && (s.fingers[i] - contact).abs() < 0.005;
             if lagging || arrived {
-                stalled[i] = true;
+                *done = true;
             } else {
-                runner.fingers[i] = (runner.fingers[i] + cfg.finger_close_rate * dt).min(contact);
+                *set = (*set + cfg.finger_close_rate * dt).min(contact);
             }
         }
         if stalled.iter().all(|s| *s) {
