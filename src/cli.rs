@@ -7,6 +7,7 @@ use crate::mujoco::{CameraId, Model, Renderer};
 use crate::perception::{self, detect_report};
 use crate::pick::{self, PickConfig};
 use crate::placement::{self, PlacementConfig};
+use crate::play;
 use crate::scene::{BallKind, Scene};
 use crate::video::Recorder;
 use crate::vision::{self, DetectorConfig};
@@ -96,6 +97,27 @@ enum Command {
         /// MP4 of the broadcast camera (30 frames per simulated second).
         #[arg(long)]
         video: Option<PathBuf>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// One full episode: detect, pick, throw into a cup, score.
+    Play {
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Target cup 0..5 (0 = apex; default: seed mod 6).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(0..6))]
+        target: Option<u64>,
+        #[arg(long, value_enum, default_value_t = BallKind::Seed)]
+        ball: BallKind,
+        /// MP4 of the broadcast camera (30 frames per simulated second).
+        #[arg(long)]
+        video: Option<PathBuf>,
+        /// Also write each video frame as PNG into this directory.
+        #[arg(long)]
+        frames: Option<PathBuf>,
+        /// CSV of the ball's state (ground truth) from release to rest.
+        #[arg(long)]
+        trajectory: Option<PathBuf>,
         #[arg(long)]
         json: bool,
     },
@@ -238,6 +260,53 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     r.ee_error_mm,
                     100.0 * r.peak_joint_speed_frac.iter().cloned().fold(0.0, f64::max),
                     r.peak_tracking_error_rad,
+                    r.sim_time_s,
+                    r.wall_time_s
+                );
+            }
+        }
+        Command::Play {
+            seed,
+            target,
+            ball,
+            video,
+            frames,
+            trajectory,
+            json,
+        } => {
+            let mut scene = Scene::load(ball)?;
+            let mut renderer = Renderer::new(scene.sim.model())?;
+            let recorder = if video.is_some() || frames.is_some() {
+                Some(Recorder::new(
+                    &scene,
+                    scene.ids.broadcast,
+                    (640, 480),
+                    30,
+                    video.as_deref(),
+                    frames.as_deref(),
+                )?)
+            } else {
+                None
+            };
+            let target = target.map_or_else(|| play::default_target(seed), |t| t as usize);
+            let r = play::play(&mut scene, &mut renderer, seed, target, recorder)?;
+            if let Some(path) = trajectory {
+                write_trajectory(&path, &r.trajectory)?;
+            }
+            if json {
+                println!("{}", serde_json::to_string(&r)?);
+            } else {
+                let landed = r.landed_cup.map_or("no cup".to_owned(), |k| format!("cup {k}"));
+                println!(
+                    "seed {} ({:?} ball): target cup {}, {} ({landed}), miss {:.1} mm; released at t = {:.3} s at {:.2} m/s; peak joint speed {:.0} % of its limit; {:.2} s simulated in {:.2} s",
+                    r.seed,
+                    r.ball,
+                    r.target,
+                    if r.hit { "HIT" } else { "miss" },
+                    r.miss_m * 1e3,
+                    r.release.t,
+                    nalgebra::Vector3::from(r.release.vel).norm(),
+                    100.0 * r.peak_joint_speed_frac.iter().cloned().fold(0.0, f64::max),
                     r.sim_time_s,
                     r.wall_time_s
                 );
@@ -392,6 +461,18 @@ fn camera_by_name(model: &Model, name: &str) -> anyhow::Result<CameraId> {
         let names: Vec<_> = model.cameras().filter_map(|c| model.name(c)).collect();
         anyhow::anyhow!("no camera named `{name}`; cameras: {}", names.join(", "))
     })
+}
+
+/// Writes the ball trajectory as CSV: `t,x,y,z,vx,vy,vz`.
+fn write_trajectory(path: &std::path::Path, rows: &[play::TrajectoryRow]) -> anyhow::Result<()> {
+    let mut text = String::from("t,x,y,z,vx,vy,vz\n");
+    for r in rows {
+        text.push_str(&format!(
+            "{:.6},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e}\n",
+            r.t, r.pos[0], r.pos[1], r.pos[2], r.vel[0], r.vel[1], r.vel[2]
+        ));
+    }
+    std::fs::write(path, text).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))
 }
 
 fn save_png(img: &image::RgbImage, path: &std::path::Path) -> anyhow::Result<()> {

@@ -17,9 +17,11 @@ pub mod mujoco;
 pub mod perception;
 pub mod pick;
 pub mod placement;
+pub mod play;
 pub mod robot;
 pub mod scene;
 pub mod scoring;
+pub mod throw;
 pub mod video;
 pub mod vision;
 

@@ -103,6 +103,15 @@ pub fn plan_pick(detected: &[Vector3<f64>], cfg: &PickConfig) -> Result<PickPlan
 
 /// Looks, plans, reaches the ball and closes the fingers around it.
 pub fn reach_and_close(runner: &mut Runner, renderer: &mut Renderer, cfg: &PickConfig) -> Result<PickPlan> {
+    reach_and_close_with_detections(runner, renderer, cfg).map(|(plan, _)| plan)
+}
+
+/// As [`reach_and_close`], also returning the other balls it saw.
+pub fn reach_and_close_with_detections(
+    runner: &mut Runner,
+    renderer: &mut Renderer,
+    cfg: &PickConfig,
+) -> Result<(PickPlan, Vec<Vector3<f64>>)> {
     // Sense: the overhead camera; the arm waits at home, out of view.
     let (w, h) = cfg.camera_size;
     let frame = perception::capture(runner.scene, renderer, w, h)?;
@@ -116,7 +125,11 @@ pub fn reach_and_close(runner: &mut Runner, renderer: &mut Renderer, cfg: &PickC
     runner.move_to(plan.grasp, cfg.speed_fraction * 0.5)?;
     runner.wait(0.2)?;
     close_until_contact(runner, cfg)?;
-    Ok(plan)
+    let others = detected
+        .into_iter()
+        .filter(|p| (p - plan.target).norm() > 1e-9)
+        .collect();
+    Ok((plan, others))
 }
 
 /// Finger angle (rad) at which a finger just touches a ball of `radius`

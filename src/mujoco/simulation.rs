@@ -243,6 +243,11 @@ impl Simulation {
     pub fn time(&self) -> f64 {
         self.data().time
     }
+    /// Sets the simulation clock (e.g. to align a planning copy with the world).
+    pub fn set_time(&mut self, t: f64) {
+        // SAFETY: `data` is owned by `self`; `&mut self` makes the write exclusive.
+        unsafe { self.data.as_mut().time = t }
+    }
     pub fn qpos(&self) -> &[f64] {
         self.array(self.data().qpos, self.model.nq())
     }

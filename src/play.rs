@@ -1,0 +1,178 @@
+//! One full episode: detect, pick, throw, score (`beerpong play`).
+
+use crate::episode::Runner;
+use crate::error::{Error, Result};
+use crate::kinematics;
+use crate::mujoco::Renderer;
+use crate::pick::{self, PickConfig};
+use crate::placement::{self, PlacementConfig};
+use crate::scene::{BallKind, NUM_CUPS, Scene};
+use crate::scoring;
+use crate::throw::{self, Belief, ThrowConfig};
+use crate::video::Recorder;
+use nalgebra::{Point3, Vector3};
+use serde::Serialize;
+use std::time::Instant;
+
+/// The release as it happened (ground truth, for the report).
+#[derive(Debug, Clone, Serialize)]
+pub struct Release {
+    pub t: f64,
+    pub pos: [f64; 3],
+    pub vel: [f64; 3],
+}
+
+/// One row of the ball's trajectory after release (ground truth).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct TrajectoryRow {
+    pub t: f64,
+    pub pos: [f64; 3],
+    pub vel: [f64; 3],
+}
+
+/// The `beerpong play` report.
+#[derive(Debug, Clone, Serialize)]
+pub struct PlayReport {
+    pub seed: u64,
+    pub target: usize,
+    pub ball: BallKind,
+    pub planner: String,
+    pub hit: bool,
+    pub landed_cup: Option<usize>,
+    pub miss_m: f64,
+    pub release: Release,
+    pub peak_joint_speed_frac: [f64; 6],
+    pub sim_time_s: f64,
+    pub wall_time_s: f64,
+    /// Planning: rollouts used and the miss they predicted (m).
+    pub rollouts: usize,
+    pub predicted_miss_m: f64,
+    #[serde(skip)]
+    pub trajectory: Vec<TrajectoryRow>,
+}
+
+/// Target cup for a seed when none is given: every cup equally often.
+pub fn default_target(seed: u64) -> usize {
+    (seed % NUM_CUPS as u64) as usize
+}
+
+/// Plays one episode. `recorder` captures video frames if given.
+pub fn play(
+    scene: &mut Scene,
+    renderer: &mut Renderer,
+    seed: u64,
+    target: usize,
+    recorder: Option<Recorder>,
+) -> Result<PlayReport> {
+    if target >= NUM_CUPS {
+        return Err(Error::Invalid(format!(
+            "target cup {target} does not exist: cups are 0..{}",
+            NUM_CUPS - 1
+        )));
+    }
+    let wall = Instant::now();
+    let pick_cfg = PickConfig::default();
+    let throw_cfg = ThrowConfig::default();
+    placement::set_up(scene, seed, &PlacementConfig::default())?;
+    let mut runner = Runner::new(scene, recorder)?;
+    runner.wait(0.1)?;
+    // Pick (brain: detection, IK, control).
+    let (plan, others) = pick::reach_and_close_with_detections(&mut runner, renderer, &pick_cfg)?;
+    let q_grasp = runner.sense().q;
+    let held = pick::grasp_and_lift(&mut runner, &plan, &pick_cfg)?;
+    let Some(held) = held else {
+        return Err(Error::Invalid(
+            "the hand closed on nothing: no ball at the grip point".into(),
+        ));
+    };
+    runner.wait(0.2)?;
+    // Belief: where the ball sits in the hand, from the detection at the grasp.
+    let ee = kinematics::forward(&q_grasp);
+    let belief = Belief {
+        ball_in_ee: ee.inverse_transform_point(&Point3::from(plan.target)).coords,
+        other_ball: others.first().copied(),
+    };
+    let throw_plan = throw::plan_throw(&runner, target, &belief, &throw_cfg)?;
+    // World from here on: follow the ball (ground truth, for scoring only).
+    let ids = runner.scene.ids.clone();
+    let da = runner.scene.sim.model().joint_dof_adr(ids.balls[held].joint);
+    let rim = runner
+        .scene
+        .sim
+        .site_pose(ids.cups[target].rim)
+        .translation
+        .vector;
+    let mut trajectory: Vec<TrajectoryRow> = Vec::new();
+    let record = |scene: &mut Scene, traj: &mut Vec<TrajectoryRow>| -> Result<()> {
+        scene.sim.forward()?;
+        let p = scene.true_ball_position(held);
+        let v = &scene.sim.qvel()[da..da + 3];
+        traj.push(TrajectoryRow {
+            t: scene.sim.time(),
+            pos: p.into(),
+            vel: [v[0], v[1], v[2]],
+        });
+        Ok(())
+    };
+    let t_release = throw::execute_swing(&mut runner, &throw_plan.swing, throw_cfg.finger_lead, &mut |s| {
+        record(s, &mut trajectory)
+    })?;
+    let dt = runner.scene.sim.model().timestep();
+    let mut still = 0usize;
+    for _ in 0..(5.0 / dt) as usize {
+        runner.wait(dt)?;
+        record(runner.scene, &mut trajectory)?;
+        let row = trajectory.last().copied().unwrap_or(TrajectoryRow {
+            t: 0.0,
+            pos: [0.0; 3],
+            vel: [0.0; 3],
+        });
+        let speed = Vector3::from(row.vel).norm();
+        still = if speed < 0.01 { still + 1 } else { 0 };
+        if still > 300 || row.pos[2] < -0.7 {
+            break;
+        }
+    }
+    // First descent through rim height: the miss distance is measured there.
+    let crossing = trajectory.windows(2).find_map(|w| {
+        let (a, b) = (Vector3::from(w[0].pos), Vector3::from(w[1].pos));
+        (a.z >= rim.z && b.z < rim.z).then(|| a + (b - a) * ((a.z - rim.z) / (a.z - b.z)))
+    });
+    let rest = runner.scene.true_ball_position(held);
+    let landed = scoring::cup_containing(runner.scene, &rest);
+    let miss = crossing.map_or_else(|| (rest - rim).xy().norm(), |c| (c - rim).xy().norm());
+    let stats = runner.stats;
+    let sim_time = runner.scene.sim.time();
+    if let Some(r) = runner.recorder.take() {
+        r.finish()?;
+    }
+    // Release state: the trajectory's first row is the release step.
+    let release = trajectory.first().map_or(
+        Release {
+            t: t_release,
+            pos: [0.0; 3],
+            vel: [0.0; 3],
+        },
+        |row| Release {
+            t: t_release,
+            pos: row.pos,
+            vel: row.vel,
+        },
+    );
+    Ok(PlayReport {
+        seed,
+        target,
+        ball: scene.ball_kind,
+        planner: "model".into(),
+        hit: landed == Some(target),
+        landed_cup: landed,
+        miss_m: miss,
+        release,
+        peak_joint_speed_frac: stats.peak_speed_fraction,
+        sim_time_s: sim_time,
+        wall_time_s: wall.elapsed().as_secs_f64(),
+        rollouts: throw_plan.rollouts,
+        predicted_miss_m: throw_plan.predicted_miss,
+        trajectory,
+    })
+}

@@ -1,0 +1,462 @@
+//! Throwing: plan a joint-velocity swing whose release state lands the ball
+//! in a chosen cup, with air drag, and execute it by switching the grasp
+//! weld off at the planned simulation step.
+//!
+//! The brain knows the static scene (cup rims from the model), its own joint
+//! encoders, where it believes the ball sits in its hand (from the detection
+//! at the grasp), and nominal physical constants. It plans in two stages:
+//! 1. the flight model (`ballistics`, MuJoCo's drag law) gives the swing
+//!    speed for the nominal release state;
+//! 2. rollouts of the whole throw in a *copy of the simulation built from the
+//!    model file and the robot's beliefs* (arm state from its encoders, the
+//!    ball where it believes it is) correct for the servos' tracking lag and
+//!    the hand's influence at release (secant on range, proportional on aim).
+//!
+//! Release: the weld is switched off after the step at which the swing
+//! reaches its release state; the fingers open a few steps before (the weld
+//! still holds) so that they do not knock the leaving ball.
+
+use crate::ballistics::BallState;
+use crate::control::JointController;
+use crate::episode::{FINGERS_OPEN, Runner};
+use crate::error::{Error, Result};
+use crate::kinematics::{self, Joints};
+use crate::robot::Limits;
+use crate::scene::{BallKind, NUM_CUPS, Scene};
+use nalgebra::{Isometry3, Point3, Vector3, Vector6};
+
+/// Lateral offset of the throw plane from the base axis: with θ5 = −π/2 the
+/// grip point lies 0.11 m to the side of the arm's plane (Table 1: joint 5 at y = 0.11).
+const PLANE_OFFSET: f64 = 0.11;
+
+/// Parameters of the throw.
+#[derive(Debug, Clone)]
+pub struct ThrowConfig {
+    /// Release speed of joints 2–4 as a fraction of their speed limits, at scale 1.
+    pub speed_fraction: f64,
+    /// Acceleration of the swing as a fraction of the acceleration limits.
+    pub accel_fraction: f64,
+    /// Shoulder, elbow, wrist 1 angles at release (rad): arm up and slightly back.
+    pub release_shape: [f64; 3],
+    /// Wrist 3 angle at release (rad): turns a gap between two fingers
+    /// towards the way the ball leaves the hand.
+    pub release_wrist3: f64,
+    /// The fingers open this long before release (s).
+    pub finger_lead: f64,
+    /// Planning rollouts in the copy of the simulation.
+    pub iterations: usize,
+    /// Stop refining when the predicted miss is below this (m).
+    pub tolerance: f64,
+}
+
+impl Default for ThrowConfig {
+    fn default() -> Self {
+        ThrowConfig {
+            speed_fraction: 0.95,
+            accel_fraction: 0.9,
+            release_shape: [-1.75, -0.25, -1.18],
+            release_wrist3: 0.0,
+            // Opening takes the fingers about 0.1 s; later, a finger tip can
+            // still clip the leaving ball.
+            finger_lead: 0.15,
+            iterations: 8,
+            tolerance: 0.002,
+        }
+    }
+}
+
+/// A swing: rest at `wind_up`, constant acceleration to the release state,
+/// constant deceleration to rest after it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Swing {
+    pub wind_up: Joints,
+    pub release: Joints,
+    pub release_qd: Joints,
+    /// Steps of acceleration (release after the last) and of deceleration.
+    pub accel_steps: usize,
+    pub decel_steps: usize,
+    pub dt: f64,
+}
+
+impl Swing {
+    /// The swing through (`release`, `release_qd`), as short as the
+    /// acceleration limits allow; refused if it breaks a speed or range limit.
+    pub fn new(
+        release: Joints,
+        release_qd: Joints,
+        limits: &Limits,
+        accel_fraction: f64,
+        dt: f64,
+    ) -> Result<Swing> {
+        let mut t: f64 = 0.0;
+        for i in 0..6 {
+            if release_qd[i].abs() > limits.speed[i] {
+                return Err(Error::Invalid(format!(
+                    "joint {} must move at {:.3} rad/s at release, above its limit {:.3} rad/s",
+                    i + 1,
+                    release_qd[i].abs(),
+                    limits.speed[i]
+                )));
+            }
+            t = t.max(release_qd[i].abs() / (accel_fraction * limits.accel[i]));
+        }
+        let steps = (t / dt).ceil().max(1.0) as usize;
+        let tt = steps as f64 * dt;
+        let wind_up: Joints = std::array::from_fn(|i| release[i] - release_qd[i] * tt / 2.0);
+        let end: Joints = std::array::from_fn(|i| release[i] + release_qd[i] * tt / 2.0);
+        for i in 0..6 {
+            let (lo, hi) = limits.position[i];
+            for q in [wind_up[i], end[i]] {
+                if q < lo || q > hi {
+                    return Err(Error::Invalid(format!(
+                        "swing takes joint {} to {q:.3} rad, outside [{lo:.3}, {hi:.3}]",
+                        i + 1
+                    )));
+                }
+            }
+        }
+        Ok(Swing {
+            wind_up,
+            release,
+            release_qd,
+            accel_steps: steps,
+            decel_steps: steps,
+            dt,
+        })
+    }
+
+    fn duration(&self) -> f64 {
+        self.accel_steps as f64 * self.dt
+    }
+
+    /// Desired state `k` steps into the acceleration phase.
+    fn accel(&self, k: usize) -> (Joints, Joints) {
+        let t = k as f64 * self.dt;
+        let tt = self.duration();
+        (
+            std::array::from_fn(|i| self.wind_up[i] + 0.5 * self.release_qd[i] / tt * t * t),
+            std::array::from_fn(|i| self.release_qd[i] * t / tt),
+        )
+    }
+
+    /// Desired state `k` steps into the deceleration phase.
+    fn decel(&self, k: usize) -> (Joints, Joints) {
+        let t = k as f64 * self.dt;
+        let tt = self.decel_steps as f64 * self.dt;
+        (
+            std::array::from_fn(|i| self.release[i] + self.release_qd[i] * (t - 0.5 * t * t / tt)),
+            std::array::from_fn(|i| self.release_qd[i] * (1.0 - t / tt)),
+        )
+    }
+}
+
+/// What the robot believes about the ball it holds and the other balls.
+#[derive(Debug, Clone, Copy)]
+pub struct Belief {
+    /// Ball centre in the ee frame (M), from the detection at the grasp.
+    pub ball_in_ee: Vector3<f64>,
+    /// Where the other ball was detected, if it was.
+    pub other_ball: Option<Vector3<f64>>,
+}
+
+/// The planned throw.
+#[derive(Debug, Clone)]
+pub struct ThrowPlan {
+    pub cup: usize,
+    pub swing: Swing,
+    /// Speed scale (1 = `speed_fraction` of the limits) and aim correction (rad).
+    pub scale: f64,
+    pub aim_offset: f64,
+    /// Nominal release state of the ball (from kinematics and the belief).
+    pub release_pos: Vector3<f64>,
+    pub release_vel: Vector3<f64>,
+    /// Predicted miss at rim height in the final rollout (m).
+    pub predicted_miss: f64,
+    pub rollouts: usize,
+}
+
+/// Base angle that puts the throw plane through the cup (seed: θ1 = β − α).
+fn aim(cup: &Vector3<f64>) -> Result<f64> {
+    let l = cup.xy().norm();
+    if l <= PLANE_OFFSET {
+        return Err(Error::Invalid("cup inside the throw-plane offset".into()));
+    }
+    Ok(cup.y.atan2(cup.x) - (PLANE_OFFSET / l).asin())
+}
+
+fn swing_for(
+    cup: &Vector3<f64>,
+    scale: f64,
+    aim_offset: f64,
+    hold: &Joints,
+    cfg: &ThrowConfig,
+    limits: &Limits,
+    dt: f64,
+) -> Result<Swing> {
+    let [s2, s3, s4] = cfg.release_shape;
+    let _ = hold;
+    let release = [
+        aim(cup)? + aim_offset,
+        s2,
+        s3,
+        s4,
+        -std::f64::consts::FRAC_PI_2,
+        cfg.release_wrist3,
+    ];
+    let mut qd = [0.0; 6];
+    for i in 1..4 {
+        qd[i] = scale * cfg.speed_fraction * limits.speed[i];
+    }
+    Swing::new(release, qd, limits, cfg.accel_fraction, dt)
+}
+
+/// Nominal release state of the believed ball for a swing.
+fn nominal_release(swing: &Swing, belief: &Belief) -> BallState {
+    let t: Isometry3<f64> = kinematics::forward(&swing.release);
+    let p = (t * Point3::from(belief.ball_in_ee)).coords;
+    let tw = kinematics::space_jacobian(&swing.release) * Vector6::from_row_slice(&swing.release_qd);
+    let w = Vector3::new(tw[0], tw[1], tw[2]);
+    let v = Vector3::new(tw[3], tw[4], tw[5]) + w.cross(&p);
+    BallState {
+        pos: p,
+        vel: v,
+        omega: w,
+    }
+}
+
+/// Executes a swing: to the wind-up, accelerate, release, decelerate.
+/// Returns the simulation time of the release. `observe` sees the world
+/// right after the release and after every later step of the swing (for
+/// recording; it is not part of the brain).
+pub fn execute_swing(
+    runner: &mut Runner,
+    swing: &Swing,
+    finger_lead: f64,
+    observe: &mut dyn FnMut(&mut Scene) -> Result<()>,
+) -> Result<f64> {
+    runner.move_to(swing.wind_up, 0.6)?;
+    runner.wait(0.1)?;
+    let lead = (finger_lead / swing.dt).round() as usize;
+    for k in 1..=swing.accel_steps {
+        if swing.accel_steps - k < lead {
+            runner.fingers = FINGERS_OPEN;
+        }
+        let (q, qd) = swing.accel(k);
+        runner.tick(&q, &qd)?;
+    }
+    // The release state is reached: let go (the world's side of the grip).
+    let t_release = runner.scene.sim.time();
+    if let Some(i) = runner.scene.held_ball() {
+        runner.scene.release_ball(i)?;
+    }
+    observe(runner.scene)?;
+    runner.fingers = FINGERS_OPEN;
+    for k in 1..=swing.decel_steps {
+        let (q, qd) = swing.decel(k);
+        runner.tick(&q, &qd)?;
+        observe(runner.scene)?;
+        if log::log_enabled!(log::Level::Trace) {
+            for (a, b) in runner.scene.sim.contact_geoms() {
+                let m = runner.scene.sim.model();
+                log::trace!(
+                    "t {:.3} contact {:?} {:?}",
+                    runner.scene.sim.time(),
+                    m.name(a),
+                    m.name(b)
+                );
+            }
+        }
+    }
+    runner.hold = swing.decel(swing.decel_steps).0;
+    Ok(t_release)
+}
+
+/// Flies the ball with index `ball` (stepping the world, arm holding) until
+/// it descends through `rim_z`; returns where, or None if it never does.
+pub fn fly_to_rim(
+    runner: &mut Runner,
+    ball: usize,
+    rim_z: f64,
+    max_time: f64,
+) -> Result<Option<Vector3<f64>>> {
+    let dt = runner.scene.sim.model().timestep();
+    let mut prev = runner.scene.true_ball_position(ball);
+    for _ in 0..(max_time / dt) as usize {
+        runner.wait(dt)?;
+        runner.scene.sim.forward()?;
+        let p = runner.scene.true_ball_position(ball);
+        if prev.z >= rim_z && p.z < rim_z {
+            let f = (prev.z - rim_z) / (prev.z - p.z);
+            return Ok(Some(prev + (p - prev) * f));
+        }
+        prev = p;
+    }
+    Ok(None)
+}
+
+/// Builds the robot's copy of the world: the model file, the arm and
+/// fingers as its encoders read, the held ball where it believes it is.
+fn twin(kind: BallKind, runner: &Runner, belief: &Belief) -> Result<Scene> {
+    let mut twin = Scene::load(kind)?;
+    twin.reset()?;
+    let s = runner.sense();
+    let m = twin.sim.model();
+    let ids = twin.ids.clone();
+    let (qa, da): (Vec<usize>, Vec<usize>) = ids
+        .arm_joints
+        .iter()
+        .map(|&j| (m.joint_qpos_adr(j), m.joint_dof_adr(j)))
+        .unzip();
+    let (fa, fd): (Vec<usize>, Vec<usize>) = ids
+        .finger_joints
+        .iter()
+        .map(|&j| (m.joint_qpos_adr(j), m.joint_dof_adr(j)))
+        .unzip();
+    for i in 0..6 {
+        twin.sim.qpos_mut()[qa[i]] = s.q[i];
+        twin.sim.qvel_mut()[da[i]] = s.qd[i];
+    }
+    for i in 0..3 {
+        twin.sim.qpos_mut()[fa[i]] = s.fingers[i];
+        twin.sim.qvel_mut()[fd[i]] = 0.0;
+    }
+    let ee = kinematics::forward(&s.q);
+    let held = (ee * Point3::from(belief.ball_in_ee)).coords;
+    twin.place_ball(0, held)?;
+    twin.place_ball(
+        1,
+        belief.other_ball.unwrap_or(Vector3::new(5.0, 0.0, kind.radius())),
+    )?;
+    twin.attach_ball(0)?;
+    let ctrl = runner.scene.sim.ctrl().to_vec();
+    twin.sim.ctrl_mut().copy_from_slice(&ctrl);
+    twin.sim.set_time(runner.scene.sim.time());
+    twin.sim.forward()?;
+    Ok(twin)
+}
+
+/// One rollout of a swing in a fresh copy; returns the rim crossing.
+fn rollout(
+    kind: BallKind,
+    runner: &Runner,
+    belief: &Belief,
+    swing: &Swing,
+    controller: &JointController,
+    cfg: &ThrowConfig,
+    rim_z: f64,
+) -> Result<Option<Vector3<f64>>> {
+    let mut scene = twin(kind, runner, belief)?;
+    let mut r = Runner::new(&mut scene, None)?;
+    r.controller = controller.clone();
+    r.hold = runner.hold;
+    r.fingers = runner.fingers;
+    execute_swing(&mut r, swing, cfg.finger_lead, &mut |_| Ok(()))?;
+    fly_to_rim(&mut r, 0, rim_z, 3.0)
+}
+
+/// Plans a throw of the held ball into `cup`.
+pub fn plan_throw(runner: &Runner, cup: usize, belief: &Belief, cfg: &ThrowConfig) -> Result<ThrowPlan> {
+    if cup >= NUM_CUPS {
+        return Err(Error::Invalid(format!(
+            "no cup {cup}: cups are 0..{}",
+            NUM_CUPS - 1
+        )));
+    }
+    let scene = &*runner.scene;
+    let kind = scene.ball_kind;
+    let rim = scene.sim.site_pose(scene.ids.cups[cup].rim).translation.vector;
+    let flight = scene.flight_model();
+    let limits = runner.limits;
+    let dt = scene.sim.model().timestep();
+    let dir = Vector3::new(rim.x, rim.y, 0.0).normalize();
+    let lateral = Vector3::new(-dir.y, dir.x, 0.0);
+    // Range along the throw direction for a swing, in the flight model.
+    let model_range = |scale: f64| -> Result<Option<f64>> {
+        let swing = swing_for(&rim, scale, 0.0, &runner.hold, cfg, &limits, dt)?;
+        let s = nominal_release(&swing, belief);
+        Ok(flight
+            .cross_descending(&s, rim.z, dt, 3.0)
+            .map(|(c, _)| (c.pos - rim).dot(&dir)))
+    };
+    // Stage 1: bisection on the speed scale in the flight model.
+    let (mut lo, mut hi) = (0.3, 1.0);
+    let top = model_range(hi)?
+        .ok_or_else(|| Error::Invalid("the fastest swing never comes down to the rim".into()))?;
+    if top < 0.0 {
+        let swing = swing_for(&rim, 1.0, 0.0, &runner.hold, cfg, &limits, dt)?;
+        let v = nominal_release(&swing, belief).vel.norm();
+        return Err(Error::Invalid(format!(
+            "cup {cup} is out of reach: the fastest swing within {:.0} % of the speed limits releases at {v:.2} m/s and lands {:.3} m short",
+            cfg.speed_fraction * 100.0,
+            -top
+        )));
+    }
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        match model_range(mid)? {
+            Some(r) if r >= 0.0 => hi = mid,
+            _ => lo = mid,
+        }
+    }
+    let mut scale = hi;
+    let mut aim_offset = 0.0;
+    // Sensitivity of the range to the scale, from the flight model (the
+    // rollouts are too close together to difference reliably).
+    let slope = {
+        let h = 0.01;
+        match (model_range(scale - h)?, model_range(scale)?) {
+            (Some(a), Some(b)) if b > a => (b - a) / h,
+            _ => 4.0,
+        }
+    };
+    // Stage 2: Newton steps on the rollouts in the copy of the simulation,
+    // keeping the best.
+    let mut best: Option<(f64, f64, f64)> = None;
+    let mut rollouts = 0;
+    for _ in 0..cfg.iterations {
+        if scale > 1.0 + 1e-9 {
+            return Err(Error::Invalid(format!(
+                "cup {cup} needs {:.1} % of the joint speed limits; the throw uses at most {:.0} %",
+                scale * cfg.speed_fraction * 100.0,
+                cfg.speed_fraction * 100.0
+            )));
+        }
+        let swing = swing_for(&rim, scale, aim_offset, &runner.hold, cfg, &limits, dt)?;
+        rollouts += 1;
+        let Some(c) = rollout(kind, runner, belief, &swing, &runner.controller, cfg, rim.z)? else {
+            scale *= 1.02;
+            continue;
+        };
+        let d = c - rim;
+        let (along, side) = (d.dot(&dir), d.dot(&lateral));
+        let miss = along.hypot(side);
+        log::debug!(
+            "rollout {rollouts}: scale {scale:.5} aim {aim_offset:.5} -> along {along:.4} side {side:.4}"
+        );
+        if best.is_none_or(|(m, _, _)| miss < m) {
+            best = Some((miss, scale, aim_offset));
+        }
+        if miss < cfg.tolerance {
+            break;
+        }
+        scale -= along / slope;
+        aim_offset -= side / rim.xy().norm();
+    }
+    let (miss, scale, aim_offset) = best.ok_or_else(|| {
+        Error::Invalid(format!(
+            "no rollout of the throw at cup {cup} came down to the rim"
+        ))
+    })?;
+    let swing = swing_for(&rim, scale, aim_offset, &runner.hold, cfg, &limits, dt)?;
+    let s = nominal_release(&swing, belief);
+    Ok(ThrowPlan {
+        cup,
+        swing,
+        scale,
+        aim_offset,
+        release_pos: s.pos,
+        release_vel: s.vel,
+        predicted_miss: miss,
+        rollouts,
+    })
+}
