@@ -9,6 +9,7 @@ use crate::pick::{self, PickConfig};
 use crate::placement::{self, PlacementConfig};
 use crate::play;
 use crate::scene::{BallKind, Scene};
+use crate::sweep;
 use crate::video::Recorder;
 use crate::vision::{self, DetectorConfig};
 use clap::{Parser, Subcommand};
@@ -121,6 +122,33 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Many episodes in parallel, with a summary: hit rate overall and per cup.
+    Sweep {
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+        episodes: u64,
+        /// Worker threads (one simulation each).
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=256))]
+        jobs: u64,
+        #[arg(long, default_value_t = 0)]
+        seed_base: u64,
+        #[arg(long, value_enum, default_value_t = BallKind::Seed)]
+        ball: BallKind,
+        /// Run only the I-th of N disjoint slices (1-based), e.g. 2/8.
+        #[arg(long, value_parser = parse_shard)]
+        shard: Option<(usize, usize)>,
+        /// JSON lines, one per episode.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Merge the JSON lines of sweeps (e.g. all shards) into one summary.
+    Summarize {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        #[arg(long)]
+        json: bool,
+    },
     /// Pick success over many seeds.
     PickEval {
         #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
@@ -152,6 +180,18 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let (i, n) = s.split_once('/').ok_or_else(|| format!("`{s}` is not I/N"))?;
+    let (i, n): (usize, usize) = (
+        i.parse().map_err(|_| format!("bad I in `{s}`"))?,
+        n.parse().map_err(|_| format!("bad N in `{s}`"))?,
+    );
+    if n == 0 || i == 0 || i > n {
+        return Err(format!("shard {i}/{n}: need 1 <= I <= N"));
+    }
+    Ok((i, n))
 }
 
 fn parse_seconds(s: &str) -> Result<f64, String> {
@@ -310,6 +350,66 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     r.sim_time_s,
                     r.wall_time_s
                 );
+            }
+        }
+        Command::Sweep {
+            episodes,
+            jobs,
+            seed_base,
+            ball,
+            shard,
+            out,
+            json,
+        } => {
+            let indices = match shard {
+                Some(sh) => sweep::shard_indices(episodes as usize, sh)?,
+                None => (0..episodes as usize).collect(),
+            };
+            let bar = indicatif::ProgressBar::new(indices.len() as u64);
+            let file = out
+                .as_ref()
+                .map(|p| {
+                    std::fs::File::create(p)
+                        .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", p.display()))
+                })
+                .transpose()?
+                .map(std::sync::Mutex::new);
+            let on_done = |line: &sweep::EpisodeLine| {
+                if let Some(f) = &file {
+                    use std::io::Write;
+                    let mut f = f.lock().unwrap_or_else(|p| p.into_inner());
+                    if let Ok(text) = serde_json::to_string(line) {
+                        let _ = writeln!(f, "{text}");
+                    }
+                }
+                bar.inc(1);
+            };
+            let lines = sweep::run(ball, seed_base, &indices, jobs as usize, &on_done)?;
+            bar.finish_and_clear();
+            let summary = sweep::Summary::of(&lines);
+            if json {
+                println!("{}", serde_json::to_string(&summary)?);
+            } else {
+                print!("{}", summary.to_text());
+            }
+        }
+        Command::Summarize { files, json } => {
+            let mut lines = Vec::new();
+            for f in &files {
+                let text = std::fs::read_to_string(f)
+                    .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", f.display()))?;
+                for (n, l) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+                    let line: sweep::EpisodeLine = serde_json::from_str(l).map_err(|e| {
+                        anyhow::anyhow!("{}:{}: not an episode line: {e}", f.display(), n + 1)
+                    })?;
+                    lines.push(line);
+                }
+            }
+            let summary = sweep::Summary::of(&lines);
+            if json {
+                println!("{}", serde_json::to_string(&summary)?);
+            } else {
+                print!("{}", summary.to_text());
             }
         }
         Command::PickEval {

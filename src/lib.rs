@@ -21,6 +21,7 @@ pub mod play;
 pub mod robot;
 pub mod scene;
 pub mod scoring;
+pub mod sweep;
 pub mod throw;
 pub mod video;
 pub mod vision;

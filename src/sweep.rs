@@ -1,0 +1,211 @@
+//! Many episodes: seeds, parallel workers (one simulation per thread),
+//! shards for batch schedulers, JSON lines out, and the summary table.
+
+use crate::error::{Error, Result};
+use crate::mujoco::Renderer;
+use crate::play::{self, PlayReport};
+use crate::scene::{BallKind, NUM_CUPS, Scene};
+use serde::{Deserialize, Serialize};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// One episode's outcome, as written to the JSON lines file.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct EpisodeLine {
+    pub index: usize,
+    pub seed: u64,
+    pub target: usize,
+    pub ball: BallKind,
+    pub hit: Option<bool>,
+    pub landed_cup: Option<usize>,
+    pub miss_m: Option<f64>,
+    pub wall_time_s: Option<f64>,
+    pub sim_time_s: Option<f64>,
+    pub error: Option<String>,
+}
+
+impl EpisodeLine {
+    fn from_report(index: usize, r: &PlayReport) -> EpisodeLine {
+        EpisodeLine {
+            index,
+            seed: r.seed,
+            target: r.target,
+            ball: r.ball,
+            hit: Some(r.hit),
+            landed_cup: r.landed_cup,
+            miss_m: Some(r.miss_m),
+            wall_time_s: Some(r.wall_time_s),
+            sim_time_s: Some(r.sim_time_s),
+            error: None,
+        }
+    }
+}
+
+/// Episode `index` of a sweep: a well-mixed seed, and cups in turn.
+pub fn episode_seed(seed_base: u64, index: usize) -> (u64, usize) {
+    // SplitMix64: neighbouring indices get unrelated seeds.
+    let mut z = seed_base.wrapping_add((index as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    (z ^ (z >> 31), index % NUM_CUPS)
+}
+
+/// The I-th (1-based) of N disjoint slices of `0..episodes`.
+pub fn shard_indices(episodes: usize, shard: (usize, usize)) -> Result<Vec<usize>> {
+    let (i, n) = shard;
+    if n == 0 || i == 0 || i > n {
+        return Err(Error::Invalid(format!("shard {i}/{n}: need 1 <= I <= N")));
+    }
+    Ok((0..episodes).filter(|k| k % n == i - 1).collect())
+}
+
+/// Runs the episodes `indices` on `jobs` threads; `on_done` sees each line.
+pub fn run(
+    ball: BallKind,
+    seed_base: u64,
+    indices: &[usize],
+    jobs: usize,
+    on_done: &(dyn Fn(&EpisodeLine) + Sync),
+) -> Result<Vec<EpisodeLine>> {
+    let next = AtomicUsize::new(0);
+    let lines = Mutex::new(Vec::with_capacity(indices.len()));
+    let jobs = jobs.clamp(1, indices.len().max(1));
+    std::thread::scope(|s| -> Result<()> {
+        let handles: Vec<_> = (0..jobs)
+            .map(|_| {
+                s.spawn(|| -> Result<()> {
+                    let mut scene = Scene::load(ball)?;
+                    let mut renderer = Renderer::new(scene.sim.model())?;
+                    loop {
+                        let k = next.fetch_add(1, Ordering::Relaxed);
+                        let Some(&index) = indices.get(k) else {
+                            return Ok(());
+                        };
+                        let (seed, target) = episode_seed(seed_base, index);
+                        let line = match play::play(&mut scene, &mut renderer, seed, target, None) {
+                            Ok(r) => EpisodeLine::from_report(index, &r),
+                            Err(e) => EpisodeLine {
+                                index,
+                                seed,
+                                target,
+                                ball,
+                                hit: None,
+                                landed_cup: None,
+                                miss_m: None,
+                                wall_time_s: None,
+                                sim_time_s: None,
+                                error: Some(e.to_string()),
+                            },
+                        };
+                        on_done(&line);
+                        lines.lock().unwrap_or_else(|p| p.into_inner()).push(line);
+                    }
+                })
+            })
+            .collect();
+        for h in handles {
+            h.join()
+                .map_err(|_| Error::Invalid("a sweep worker panicked".into()))??;
+        }
+        Ok(())
+    })?;
+    let mut lines = lines.into_inner().unwrap_or_else(|p| p.into_inner());
+    lines.sort_by_key(|l| l.index);
+    Ok(lines)
+}
+
+/// Hit rate overall and per cup, misses, failures.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    pub episodes: usize,
+    pub hits: usize,
+    pub hit_rate: f64,
+    /// Per target cup: (episodes, hits).
+    pub per_cup: Vec<(usize, usize)>,
+    pub mean_miss_m: f64,
+    pub worst_miss_m: f64,
+    pub other_cup: usize,
+    pub failed: usize,
+    pub failures: Vec<String>,
+    pub mean_wall_time_s: f64,
+}
+
+impl Summary {
+    pub fn of(lines: &[EpisodeLine]) -> Summary {
+        let mut per_cup = vec![(0, 0); NUM_CUPS];
+        let mut misses = Vec::new();
+        let (mut hits, mut other, mut wall, mut n_wall) = (0, 0, 0.0, 0);
+        let mut failures = Vec::new();
+        for l in lines {
+            if let Some(c) = per_cup.get_mut(l.target) {
+                c.0 += 1;
+            }
+            match (&l.error, l.hit) {
+                (Some(e), _) => failures.push(format!("seed {} cup {}: {e}", l.seed, l.target)),
+                (None, Some(h)) => {
+                    if h {
+                        hits += 1;
+                        per_cup[l.target].1 += 1;
+                    } else if l.landed_cup.is_some() {
+                        other += 1;
+                    }
+                    if let Some(m) = l.miss_m {
+                        misses.push(m);
+                    }
+                }
+                _ => {}
+            }
+            if let Some(w) = l.wall_time_s {
+                wall += w;
+                n_wall += 1;
+            }
+        }
+        let n = lines.len();
+        Summary {
+            episodes: n,
+            hits,
+            hit_rate: if n > 0 { hits as f64 / n as f64 } else { 0.0 },
+            per_cup,
+            mean_miss_m: if misses.is_empty() {
+                0.0
+            } else {
+                misses.iter().sum::<f64>() / misses.len() as f64
+            },
+            worst_miss_m: misses.iter().cloned().fold(0.0, f64::max),
+            other_cup: other,
+            failed: failures.len(),
+            failures,
+            mean_wall_time_s: if n_wall > 0 { wall / n_wall as f64 } else { 0.0 },
+        }
+    }
+
+    pub fn to_text(&self) -> String {
+        let mut s = format!(
+            "{} episodes: {} hits ({:.1} %), {} in another cup, {} failed; miss mean {:.1} mm, worst {:.1} mm; {:.2} s wall per episode\n",
+            self.episodes,
+            self.hits,
+            100.0 * self.hit_rate,
+            self.other_cup,
+            self.failed,
+            1e3 * self.mean_miss_m,
+            1e3 * self.worst_miss_m,
+            self.mean_wall_time_s
+        );
+        s.push_str("cup  episodes  hits  rate\n");
+        for (k, (n, h)) in self.per_cup.iter().enumerate() {
+            let rate = if *n > 0 {
+                100.0 * *h as f64 / *n as f64
+            } else {
+                0.0
+            };
+            s.push_str(&format!("{k:>3}  {n:>8}  {h:>4}  {rate:5.1} %\n"));
+        }
+        for f in self.failures.iter().take(20) {
+            s.push_str(&format!("  failed: {f}\n"));
+        }
+        if self.failures.len() > 20 {
+            s.push_str(&format!("  ... and {} more\n", self.failures.len() - 20));
+        }
+        s
+    }
+}
