@@ -116,7 +116,8 @@ enum Command {
         /// Also write each video frame as PNG into this directory.
         #[arg(long)]
         frames: Option<PathBuf>,
-        /// CSV of the ball's state (ground truth) from release to rest.
+        /// CSV of the ball's state (ground truth) from release to rest:
+        /// t,x,y,z,vx,vy,vz, then wx,wy,wz (spin).
         #[arg(long)]
         trajectory: Option<PathBuf>,
         #[arg(long)]
@@ -331,7 +332,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let target = target.map_or_else(|| play::default_target(seed), |t| t as usize);
             let r = play::play(&mut scene, &mut renderer, seed, target, recorder)?;
             if let Some(path) = trajectory {
-                write_trajectory(&path, &r.trajectory)?;
+                play::write_trajectory_csv(&path, &r.trajectory)?;
             }
             if json {
                 println!("{}", serde_json::to_string(&r)?);
@@ -561,18 +562,6 @@ fn camera_by_name(model: &Model, name: &str) -> anyhow::Result<CameraId> {
         let names: Vec<_> = model.cameras().filter_map(|c| model.name(c)).collect();
         anyhow::anyhow!("no camera named `{name}`; cameras: {}", names.join(", "))
     })
-}
-
-/// Writes the ball trajectory as CSV: `t,x,y,z,vx,vy,vz`.
-fn write_trajectory(path: &std::path::Path, rows: &[play::TrajectoryRow]) -> anyhow::Result<()> {
-    let mut text = String::from("t,x,y,z,vx,vy,vz\n");
-    for r in rows {
-        text.push_str(&format!(
-            "{:.6},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e}\n",
-            r.t, r.pos[0], r.pos[1], r.pos[2], r.vel[0], r.vel[1], r.vel[2]
-        ));
-    }
-    std::fs::write(path, text).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))
 }
 
 fn save_png(img: &image::RgbImage, path: &std::path::Path) -> anyhow::Result<()> {

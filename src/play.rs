@@ -28,6 +28,8 @@ pub struct TrajectoryRow {
     pub t: f64,
     pub pos: [f64; 3],
     pub vel: [f64; 3],
+    /// Angular velocity in the world frame (the spin the hand gave it).
+    pub omega: [f64; 3],
 }
 
 /// The `beerpong play` report.
@@ -49,6 +51,58 @@ pub struct PlayReport {
     pub predicted_miss_m: f64,
     #[serde(skip)]
     pub trajectory: Vec<TrajectoryRow>,
+}
+
+/// Writes the trajectory as CSV: `t,x,y,z,vx,vy,vz` (the ball's centre and
+/// velocity, world frame) followed by `wx,wy,wz` (its angular velocity).
+pub fn write_trajectory_csv(path: &std::path::Path, rows: &[TrajectoryRow]) -> Result<()> {
+    let mut text = String::from("t,x,y,z,vx,vy,vz,wx,wy,wz\n");
+    for r in rows {
+        text.push_str(&format!("{:.6}", r.t));
+        for v in r.pos.iter().chain(&r.vel).chain(&r.omega) {
+            text.push_str(&format!(",{v:.17e}"));
+        }
+        text.push('\n');
+    }
+    std::fs::write(path, text).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Reads a trajectory CSV written by [`write_trajectory_csv`].
+pub fn read_trajectory_csv(path: &std::path::Path) -> Result<Vec<TrajectoryRow>> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let bad = |n: usize| Error::Invalid(format!("{}:{n}: malformed trajectory row", path.display()));
+    text.lines()
+        .enumerate()
+        .skip(1)
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(n, l)| {
+            let v: Vec<f64> = l
+                .split(',')
+                .map(|x| x.trim().parse::<f64>())
+                .collect::<std::result::Result<_, _>>()
+                .map_err(|_| bad(n + 1))?;
+            if v.len() < 7 {
+                return Err(bad(n + 1));
+            }
+            let w = if v.len() >= 10 {
+                [v[7], v[8], v[9]]
+            } else {
+                [0.0; 3]
+            };
+            Ok(TrajectoryRow {
+                t: v[0],
+                pos: [v[1], v[2], v[3]],
+                vel: [v[4], v[5], v[6]],
+                omega: w,
+            })
+        })
+        .collect()
 }
 
 /// Target cup for a seed when none is given: every cup equally often.
@@ -106,11 +160,14 @@ pub fn play(
     let record = |scene: &mut Scene, traj: &mut Vec<TrajectoryRow>| -> Result<()> {
         scene.sim.forward()?;
         let p = scene.true_ball_position(held);
-        let v = &scene.sim.qvel()[da..da + 3];
+        let v = &scene.sim.qvel()[da..da + 6];
+        // A free joint's angular velocity is in the body's own frame.
+        let omega = scene.sim.body_quat(ids.balls[held].body) * Vector3::new(v[3], v[4], v[5]);
         traj.push(TrajectoryRow {
             t: scene.sim.time(),
             pos: p.into(),
             vel: [v[0], v[1], v[2]],
+            omega: omega.into(),
         });
         Ok(())
     };
@@ -126,6 +183,7 @@ pub fn play(
             t: 0.0,
             pos: [0.0; 3],
             vel: [0.0; 3],
+            omega: [0.0; 3],
         });
         let speed = Vector3::from(row.vel).norm();
         still = if speed < 0.01 { still + 1 } else { 0 };

@@ -89,16 +89,15 @@ impl Swing {
         dt: f64,
     ) -> Result<Swing> {
         let mut t: f64 = 0.0;
-        for i in 0..6 {
-            if release_qd[i].abs() > limits.speed[i] {
+        for (i, qd) in release_qd.iter().map(|v| v.abs()).enumerate() {
+            if qd > limits.speed[i] {
                 return Err(Error::Invalid(format!(
-                    "joint {} must move at {:.3} rad/s at release, above its limit {:.3} rad/s",
+                    "joint {} must move at {qd:.3} rad/s at release, above its limit {:.3} rad/s",
                     i + 1,
-                    release_qd[i].abs(),
                     limits.speed[i]
                 )));
             }
-            t = t.max(release_qd[i].abs() / (accel_fraction * limits.accel[i]));
+            t = t.max(qd / (accel_fraction * limits.accel[i]));
         }
         let steps = (t / dt).ceil().max(1.0) as usize;
         let tt = steps as f64 * dt;
@@ -203,10 +202,14 @@ fn swing_for(
         -std::f64::consts::FRAC_PI_2,
         cfg.release_wrist3,
     ];
-    let mut qd = [0.0; 6];
-    for i in 1..4 {
-        qd[i] = scale * cfg.speed_fraction * limits.speed[i];
-    }
+    // Shoulder, elbow and wrist 1 swing; the other joints hold.
+    let qd: Joints = std::array::from_fn(|i| {
+        if (1..4).contains(&i) {
+            scale * cfg.speed_fraction * limits.speed[i]
+        } else {
+            0.0
+        }
+    });
     Swing::new(release, qd, limits, cfg.accel_fraction, dt)
 }
 

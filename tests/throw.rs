@@ -1,0 +1,165 @@
+//! Throws: regression against recorded ball trajectories, physics checks
+//! from their release states, and episodes that must hit.
+
+use beerpong::ballistics::BallState;
+use beerpong::mujoco::Renderer;
+use beerpong::play::{self, TrajectoryRow};
+use beerpong::scene::{BallKind, Scene};
+use beerpong::sweep;
+use nalgebra::Vector3;
+use std::path::PathBuf;
+
+/// (file, ball, seed, target) as `make record` writes them.
+const RECORDED: [(&str, BallKind, u64, usize); 6] = [
+    ("seed_s101_cup0.csv", BallKind::Seed, 101, 0),
+    ("seed_s102_cup3.csv", BallKind::Seed, 102, 3),
+    ("seed_s103_cup5.csv", BallKind::Seed, 103, 5),
+    ("pingpong_s104_cup0.csv", BallKind::Pingpong, 104, 0),
+    ("pingpong_s105_cup1.csv", BallKind::Pingpong, 105, 1),
+    ("pingpong_s106_cup2.csv", BallKind::Pingpong, 106, 2),
+];
+
+fn data(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name)
+}
+
+#[test]
+fn episodes_reproduce_their_recorded_ball_trajectories() {
+    let handles: Vec<_> = [BallKind::Seed, BallKind::Pingpong]
+        .into_iter()
+        .map(|kind| {
+            std::thread::spawn(move || {
+                let mut scene = Scene::load(kind).unwrap();
+                let mut renderer = Renderer::new(scene.sim.model()).unwrap();
+                for (file, ball, seed, target) in RECORDED.iter().filter(|r| r.1 == kind) {
+                    let recorded = play::read_trajectory_csv(&data(file)).unwrap();
+                    let r = play::play(&mut scene, &mut renderer, *seed, *target, None).unwrap();
+                    assert!(r.hit, "{file}: the recorded episode hit");
+                    assert_eq!(
+                        r.trajectory.len(),
+                        recorded.len(),
+                        "{file}: {ball:?} trajectory length"
+                    );
+                    let worst = r
+                        .trajectory
+                        .iter()
+                        .zip(&recorded)
+                        .map(|(a, b)| (Vector3::from(a.pos) - Vector3::from(b.pos)).norm())
+                        .fold(0.0, f64::max);
+                    assert!(
+                        worst <= 1e-6,
+                        "{file}: ball position differs by {worst:e} m from the recording"
+                    );
+                }
+            })
+        })
+        .collect();
+    for h in handles {
+        h.join().unwrap();
+    }
+}
+
+#[test]
+fn recorded_free_flights_agree_with_an_independent_integration() {
+    for (file, kind, _, _) in RECORDED {
+        let rows: Vec<TrajectoryRow> = play::read_trajectory_csv(&data(file)).unwrap();
+        let model = Scene::load(kind).unwrap().flight_model();
+        let r = kind.radius();
+        let first = rows[0];
+        let mut s = BallState {
+            pos: first.pos.into(),
+            vel: first.vel.into(),
+            omega: first.omega.into(),
+        };
+        // Until the ball comes down near the cups' rims (0.11 m), nothing
+        // but air touches it.
+        let mut compared = 0;
+        let mut worst: f64 = 0.0;
+        for w in rows.windows(2) {
+            s = model.step(&s, w[1].t - w[0].t);
+            let p = Vector3::from(w[1].pos);
+            if p.z < 0.11 + r + 0.01 && w[1].vel[2] < 0.0 {
+                break;
+            }
+            worst = worst.max((p - s.pos).norm());
+            compared += 1;
+        }
+        assert!(compared > 200, "{file}: only {compared} steps of free flight");
+        assert!(worst < 1e-3, "{file}: independent integration off by {worst:e} m");
+    }
+}
+
+#[test]
+fn dozens_of_episodes_per_ball_all_hit() {
+    // Seed ball: every cup. Ping-pong: the three cups within reach (see the
+    // next test for the back row).
+    let handles: Vec<_> = [
+        (BallKind::Seed, vec![0, 1, 2, 3, 4, 5]),
+        (BallKind::Pingpong, vec![0, 1, 2]),
+    ]
+    .into_iter()
+    .map(|(kind, cups)| {
+        std::thread::spawn(move || {
+            let mut scene = Scene::load(kind).unwrap();
+            let mut renderer = Renderer::new(scene.sim.model()).unwrap();
+            let mut n = 0;
+            for k in 0..24 {
+                let (seed, _) = sweep::episode_seed(7000, k);
+                let target = cups[k % cups.len()];
+                let r = play::play(&mut scene, &mut renderer, seed, target, None).unwrap();
+                assert!(
+                    r.hit,
+                    "{kind:?} seed {seed} cup {target}: missed by {:.1} mm (landed {:?})",
+                    r.miss_m * 1e3,
+                    r.landed_cup
+                );
+                assert!(
+                    r.peak_joint_speed_frac.iter().all(|f| *f <= 1.0),
+                    "{kind:?} seed {seed}: {:?}",
+                    r.peak_joint_speed_frac
+                );
+                n += 1;
+            }
+            n
+        })
+    })
+    .collect();
+    for h in handles {
+        assert_eq!(h.join().unwrap(), 24);
+    }
+}
+
+#[test]
+fn an_unreachable_cup_is_refused_with_the_numbers() {
+    let mut scene = Scene::load(BallKind::Pingpong).unwrap();
+    let mut renderer = Renderer::new(scene.sim.model()).unwrap();
+    let err = play::play(&mut scene, &mut renderer, 5, 4, None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("out of reach") && err.contains("m/s") && err.contains("short"),
+        "{err}"
+    );
+    let err = play::play(&mut scene, &mut renderer, 5, 9, None)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("does not exist"), "{err}");
+}
+
+#[test]
+fn shards_are_disjoint_and_cover_the_sweep() {
+    let mut all: Vec<usize> = (1..=4)
+        .flat_map(|i| sweep::shard_indices(30, (i, 4)).unwrap())
+        .collect();
+    all.sort();
+    assert_eq!(all, (0..30).collect::<Vec<_>>());
+    assert!(sweep::shard_indices(30, (0, 4)).is_err());
+    assert!(sweep::shard_indices(30, (5, 4)).is_err());
+    // Every cup targeted equally.
+    let targets: Vec<usize> = (0..600).map(|k| sweep::episode_seed(1, k).1).collect();
+    for c in 0..6 {
+        assert_eq!(targets.iter().filter(|t| **t == c).count(), 100);
+    }
+}
