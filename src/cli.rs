@@ -10,6 +10,7 @@ use crate::placement::{self, PlacementConfig};
 use crate::play;
 use crate::scene::{BallKind, Scene};
 use crate::sweep;
+use crate::throw::Planner;
 use crate::video::Recorder;
 use crate::vision::{self, DetectorConfig};
 use clap::{Parser, Subcommand};
@@ -110,6 +111,8 @@ enum Command {
         target: Option<u64>,
         #[arg(long, value_enum, default_value_t = BallKind::Seed)]
         ball: BallKind,
+        #[arg(long, value_enum, default_value_t = Planner::Model)]
+        planner: Planner,
         /// MP4 of the broadcast camera (30 frames per simulated second).
         #[arg(long)]
         video: Option<PathBuf>,
@@ -134,6 +137,8 @@ enum Command {
         seed_base: u64,
         #[arg(long, value_enum, default_value_t = BallKind::Seed)]
         ball: BallKind,
+        #[arg(long, value_enum, default_value_t = Planner::Model)]
+        planner: Planner,
         /// Run only the I-th of N disjoint slices (1-based), e.g. 2/8.
         #[arg(long, value_parser = parse_shard)]
         shard: Option<(usize, usize)>,
@@ -310,6 +315,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             seed,
             target,
             ball,
+            planner,
             video,
             frames,
             trajectory,
@@ -330,7 +336,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 None
             };
             let target = target.map_or_else(|| play::default_target(seed), |t| t as usize);
-            let r = play::play(&mut scene, &mut renderer, seed, target, recorder)?;
+            let r = play::play(&mut scene, &mut renderer, seed, target, planner, recorder)?;
             if let Some(path) = trajectory {
                 play::write_trajectory_csv(&path, &r.trajectory)?;
             }
@@ -339,9 +345,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             } else {
                 let landed = r.landed_cup.map_or("no cup".to_owned(), |k| format!("cup {k}"));
                 println!(
-                    "seed {} ({:?} ball): target cup {}, {} ({landed}), miss {:.1} mm; released at t = {:.3} s at {:.2} m/s; peak joint speed {:.0} % of its limit; {:.2} s simulated in {:.2} s",
+                    "seed {} ({:?} ball, {:?} planner): target cup {}, {} ({landed}), miss {:.1} mm; released at t = {:.3} s at {:.2} m/s; peak joint speed {:.0} % of its limit; {:.2} s simulated in {:.2} s",
                     r.seed,
                     r.ball,
+                    r.planner,
                     r.target,
                     if r.hit { "HIT" } else { "miss" },
                     r.miss_m * 1e3,
@@ -358,6 +365,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             jobs,
             seed_base,
             ball,
+            planner,
             shard,
             out,
             json,
@@ -385,7 +393,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 }
                 bar.inc(1);
             };
-            let lines = sweep::run(ball, seed_base, &indices, jobs as usize, &on_done)?;
+            let lines = sweep::run(ball, planner, seed_base, &indices, jobs as usize, &on_done)?;
             bar.finish_and_clear();
             let summary = sweep::Summary::of(&lines);
             if json {

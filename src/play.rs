@@ -8,7 +8,7 @@ use crate::pick::{self, PickConfig};
 use crate::placement::{self, PlacementConfig};
 use crate::scene::{BallKind, NUM_CUPS, Scene};
 use crate::scoring;
-use crate::throw::{self, Belief, ThrowConfig};
+use crate::throw::{self, Belief, Planner, ThrowConfig};
 use crate::video::Recorder;
 use nalgebra::{Point3, Vector3};
 use serde::Serialize;
@@ -38,7 +38,7 @@ pub struct PlayReport {
     pub seed: u64,
     pub target: usize,
     pub ball: BallKind,
-    pub planner: String,
+    pub planner: Planner,
     pub hit: bool,
     pub landed_cup: Option<usize>,
     pub miss_m: f64,
@@ -116,6 +116,7 @@ pub fn play(
     renderer: &mut Renderer,
     seed: u64,
     target: usize,
+    planner: Planner,
     recorder: Option<Recorder>,
 ) -> Result<PlayReport> {
     if target >= NUM_CUPS {
@@ -146,7 +147,10 @@ pub fn play(
         ball_in_ee: ee.inverse_transform_point(&Point3::from(plan.target)).coords,
         other_ball: others.first().copied(),
     };
-    let throw_plan = throw::plan_throw(&runner, target, &belief, &throw_cfg)?;
+    let throw_plan = match planner {
+        Planner::Model => throw::plan_throw(&runner, target, &belief, &throw_cfg)?,
+        Planner::Seed => throw::plan_throw_seed(&runner, target, &belief, &throw_cfg)?,
+    };
     // World from here on: follow the ball (ground truth, for scoring only).
     let ids = runner.scene.ids.clone();
     let da = runner.scene.sim.model().joint_dof_adr(ids.balls[held].joint);
@@ -221,7 +225,7 @@ pub fn play(
         seed,
         target,
         ball: scene.ball_kind,
-        planner: "model".into(),
+        planner,
         hit: landed == Some(target),
         landed_cup: landed,
         miss_m: miss,

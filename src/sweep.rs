@@ -5,6 +5,7 @@ use crate::error::{Error, Result};
 use crate::mujoco::Renderer;
 use crate::play::{self, PlayReport};
 use crate::scene::{BallKind, NUM_CUPS, Scene};
+use crate::throw::Planner;
 use serde::{Deserialize, Serialize};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -16,6 +17,8 @@ pub struct EpisodeLine {
     pub seed: u64,
     pub target: usize,
     pub ball: BallKind,
+    #[serde(default)]
+    pub planner: Planner,
     pub hit: Option<bool>,
     pub landed_cup: Option<usize>,
     pub miss_m: Option<f64>,
@@ -31,6 +34,7 @@ impl EpisodeLine {
             seed: r.seed,
             target: r.target,
             ball: r.ball,
+            planner: r.planner,
             hit: Some(r.hit),
             landed_cup: r.landed_cup,
             miss_m: Some(r.miss_m),
@@ -62,6 +66,7 @@ pub fn shard_indices(episodes: usize, shard: (usize, usize)) -> Result<Vec<usize
 /// Runs the episodes `indices` on `jobs` threads; `on_done` sees each line.
 pub fn run(
     ball: BallKind,
+    planner: Planner,
     seed_base: u64,
     indices: &[usize],
     jobs: usize,
@@ -82,13 +87,14 @@ pub fn run(
                             return Ok(());
                         };
                         let (seed, target) = episode_seed(seed_base, index);
-                        let line = match play::play(&mut scene, &mut renderer, seed, target, None) {
+                        let line = match play::play(&mut scene, &mut renderer, seed, target, planner, None) {
                             Ok(r) => EpisodeLine::from_report(index, &r),
                             Err(e) => EpisodeLine {
                                 index,
                                 seed,
                                 target,
                                 ball,
+                                planner,
                                 hit: None,
                                 landed_cup: None,
                                 miss_m: None,

@@ -72,8 +72,10 @@ pub struct Swing {
     pub wind_up: Joints,
     pub release: Joints,
     pub release_qd: Joints,
-    /// Steps of acceleration (release after the last) and of deceleration.
+    /// Steps of acceleration, then of coasting at the release speed
+    /// (release after the last), then of deceleration.
     pub accel_steps: usize,
+    pub coast_steps: usize,
     pub decel_steps: usize,
     pub dt: f64,
 }
@@ -119,21 +121,44 @@ impl Swing {
             release,
             release_qd,
             accel_steps: steps,
+            coast_steps: 0,
             decel_steps: steps,
             dt,
         })
+    }
+
+    /// The same swing, released after `coast` s at constant speed (the
+    /// wind-up moves back accordingly); refused if that leaves a joint range.
+    pub fn with_coast(mut self, coast: f64, limits: &Limits) -> Result<Swing> {
+        let steps = (coast / self.dt).round().max(0.0) as usize;
+        let t = steps as f64 * self.dt;
+        for i in 0..6 {
+            self.wind_up[i] -= self.release_qd[i] * t;
+            let (lo, hi) = limits.position[i];
+            if self.wind_up[i] < lo || self.wind_up[i] > hi {
+                return Err(Error::Invalid(format!(
+                    "a {coast:.3} s coast takes joint {} outside its range",
+                    i + 1
+                )));
+            }
+        }
+        self.coast_steps = steps;
+        Ok(self)
     }
 
     fn duration(&self) -> f64 {
         self.accel_steps as f64 * self.dt
     }
 
-    /// Desired state `k` steps into the acceleration phase.
+    /// Desired state `k` steps after the swing starts, up to the release.
     fn accel(&self, k: usize) -> (Joints, Joints) {
-        let t = k as f64 * self.dt;
         let tt = self.duration();
+        let t = (k as f64 * self.dt).min(tt);
+        let coast = (k as f64 * self.dt - tt).max(0.0);
         (
-            std::array::from_fn(|i| self.wind_up[i] + 0.5 * self.release_qd[i] / tt * t * t),
+            std::array::from_fn(|i| {
+                self.wind_up[i] + 0.5 * self.release_qd[i] / tt * t * t + self.release_qd[i] * coast
+            }),
             std::array::from_fn(|i| self.release_qd[i] * t / tt),
         )
     }
@@ -240,8 +265,9 @@ pub fn execute_swing(
     runner.move_to(swing.wind_up, 0.6)?;
     runner.wait(0.1)?;
     let lead = (finger_lead / swing.dt).round() as usize;
-    for k in 1..=swing.accel_steps {
-        if swing.accel_steps - k < lead {
+    let total = swing.accel_steps + swing.coast_steps;
+    for k in 1..=total {
+        if total - k < lead {
             runner.fingers = FINGERS_OPEN;
         }
         let (q, qd) = swing.accel(k);
@@ -355,6 +381,80 @@ fn rollout(
     r.fingers = runner.fingers;
     execute_swing(&mut r, swing, cfg.finger_lead, &mut |_| Ok(()))?;
     fly_to_rim(&mut r, 0, rim_z, 3.0)
+}
+
+/// Which planner throws.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum Planner {
+    /// Flight model with drag, refined by rollouts in a copy of the simulation.
+    #[default]
+    Model,
+    /// The seed report's method: a fixed joint speed from the drag-free
+    /// projectile equation, released after a fixed 0.5 s delay.
+    Seed,
+}
+
+/// The seed's delay from the start of the swing to the release (s).
+pub const SEED_RELEASE_DELAY: f64 = 0.5;
+
+/// The seed report's throw, reproduced: the speed from the drag-free
+/// projectile equation for the nominal release point and direction, no air
+/// drag, no correction for the servos, release on a fixed timer.
+///
+/// The report's final equation (5), v² = D²g / (3gH² + (√3/2)D), does not
+/// balance its units (it came from fixing the launch angle at 30° and
+/// simplifying wrongly). From its own equations (1)–(4), for a launch angle
+/// α, horizontal distance D and drop H (release above target):
+/// v² = g D² / (2 cos²α (D tan α + H)); that is what is used here.
+pub fn plan_throw_seed(runner: &Runner, cup: usize, belief: &Belief, cfg: &ThrowConfig) -> Result<ThrowPlan> {
+    if cup >= NUM_CUPS {
+        return Err(Error::Invalid(format!(
+            "no cup {cup}: cups are 0..{}",
+            NUM_CUPS - 1
+        )));
+    }
+    let scene = &*runner.scene;
+    let rim = scene.sim.site_pose(scene.ids.cups[cup].rim).translation.vector;
+    let limits = runner.limits;
+    let dt = scene.sim.model().timestep();
+    let g = -scene.sim.model().opt().gravity[2];
+    let unit = swing_for(&rim, 1.0, 0.0, &runner.hold, cfg, &limits, dt)?;
+    let s = nominal_release(&unit, belief);
+    let d = (rim - s.pos).xy().norm();
+    let h = s.pos.z - rim.z;
+    let alpha = s.vel.z.atan2(s.vel.xy().norm());
+    let denom = 2.0 * alpha.cos().powi(2) * (d * alpha.tan() + h);
+    if denom <= 0.0 {
+        return Err(Error::Invalid(format!(
+            "cup {cup}: no drag-free solution from this release"
+        )));
+    }
+    let v = (g * d * d / denom).sqrt();
+    let scale = v / s.vel.norm();
+    if scale > 1.0 {
+        return Err(Error::Invalid(format!(
+            "cup {cup} is out of reach: needs {v:.2} m/s at release, at most {:.2} m/s within {:.0} % of the speed limits",
+            s.vel.norm(),
+            cfg.speed_fraction * 100.0
+        )));
+    }
+    let swing = swing_for(&rim, scale, 0.0, &runner.hold, cfg, &limits, dt)?;
+    let coast = SEED_RELEASE_DELAY - swing.duration();
+    let swing = swing.with_coast(coast.max(0.0), &limits)?;
+    let n = nominal_release(&swing, belief);
+    Ok(ThrowPlan {
+        cup,
+        swing,
+        scale,
+        aim_offset: 0.0,
+        release_pos: n.pos,
+        release_vel: n.vel,
+        predicted_miss: f64::NAN,
+        rollouts: 0,
+    })
 }
 
 /// Plans a throw of the held ball into `cup`.

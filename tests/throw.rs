@@ -6,6 +6,7 @@ use beerpong::mujoco::Renderer;
 use beerpong::play::{self, TrajectoryRow};
 use beerpong::scene::{BallKind, Scene};
 use beerpong::sweep;
+use beerpong::throw::Planner;
 use nalgebra::Vector3;
 use std::path::PathBuf;
 
@@ -35,7 +36,8 @@ fn episodes_reproduce_their_recorded_ball_trajectories() {
                 let mut renderer = Renderer::new(scene.sim.model()).unwrap();
                 for (file, ball, seed, target) in RECORDED.iter().filter(|r| r.1 == kind) {
                     let recorded = play::read_trajectory_csv(&data(file)).unwrap();
-                    let r = play::play(&mut scene, &mut renderer, *seed, *target, None).unwrap();
+                    let r =
+                        play::play(&mut scene, &mut renderer, *seed, *target, Planner::Model, None).unwrap();
                     assert!(r.hit, "{file}: the recorded episode hit");
                     assert_eq!(
                         r.trajectory.len(),
@@ -108,7 +110,7 @@ fn dozens_of_episodes_per_ball_all_hit() {
             for k in 0..24 {
                 let (seed, _) = sweep::episode_seed(7000, k);
                 let target = cups[k % cups.len()];
-                let r = play::play(&mut scene, &mut renderer, seed, target, None).unwrap();
+                let r = play::play(&mut scene, &mut renderer, seed, target, Planner::Model, None).unwrap();
                 assert!(
                     r.hit,
                     "{kind:?} seed {seed} cup {target}: missed by {:.1} mm (landed {:?})",
@@ -135,14 +137,14 @@ fn dozens_of_episodes_per_ball_all_hit() {
 fn an_unreachable_cup_is_refused_with_the_numbers() {
     let mut scene = Scene::load(BallKind::Pingpong).unwrap();
     let mut renderer = Renderer::new(scene.sim.model()).unwrap();
-    let err = play::play(&mut scene, &mut renderer, 5, 4, None)
+    let err = play::play(&mut scene, &mut renderer, 5, 4, Planner::Model, None)
         .unwrap_err()
         .to_string();
     assert!(
         err.contains("out of reach") && err.contains("m/s") && err.contains("short"),
         "{err}"
     );
-    let err = play::play(&mut scene, &mut renderer, 5, 9, None)
+    let err = play::play(&mut scene, &mut renderer, 5, 9, Planner::Model, None)
         .unwrap_err()
         .to_string();
     assert!(err.contains("does not exist"), "{err}");
