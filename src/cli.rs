@@ -119,6 +119,9 @@ enum Command {
         /// Also write each video frame as PNG into this directory.
         #[arg(long)]
         frames: Option<PathBuf>,
+        /// PNG with side and top views of the planned and actual ball path.
+        #[arg(long)]
+        plot: Option<PathBuf>,
         /// CSV of the ball's state (ground truth) from release to rest:
         /// t,x,y,z,vx,vy,vz, then wx,wy,wz (spin).
         #[arg(long)]
@@ -318,6 +321,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             planner,
             video,
             frames,
+            plot,
             trajectory,
             json,
         } => {
@@ -339,6 +343,15 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let r = play::play(&mut scene, &mut renderer, seed, target, planner, recorder)?;
             if let Some(path) = trajectory {
                 play::write_trajectory_csv(&path, &r.trajectory)?;
+            }
+            if let Some(path) = plot {
+                let cups: Vec<_> = scene
+                    .ids
+                    .cups
+                    .iter()
+                    .map(|c| (scene.sim.site_pose(c.rim).translation.vector, 0.04))
+                    .collect();
+                crate::plot::throw_plot(&path, &r.planned_path, &r.trajectory, &cups, r.target)?;
             }
             if json {
                 println!("{}", serde_json::to_string(&r)?);

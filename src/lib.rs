@@ -18,6 +18,7 @@ pub mod perception;
 pub mod pick;
 pub mod placement;
 pub mod play;
+pub mod plot;
 pub mod robot;
 pub mod scene;
 pub mod scoring;

@@ -51,6 +51,9 @@ pub struct PlayReport {
     pub predicted_miss_m: f64,
     #[serde(skip)]
     pub trajectory: Vec<TrajectoryRow>,
+    /// The planned path: the flight model from the nominal release state.
+    #[serde(skip)]
+    pub planned_path: Vec<Vector3<f64>>,
 }
 
 /// Writes the trajectory as CSV: `t,x,y,z,vx,vy,vz` (the ball's centre and
@@ -175,6 +178,16 @@ pub fn play(
         });
         Ok(())
     };
+    let planned_path = {
+        let flight = runner.scene.flight_model();
+        let mut s = throw::nominal_release(&throw_plan.swing, &belief);
+        let mut path = vec![s.pos];
+        while s.pos.z > 0.0 && path.len() < 3000 {
+            s = flight.step(&s, 1e-3);
+            path.push(s.pos);
+        }
+        path
+    };
     let t_release = throw::execute_swing(&mut runner, &throw_plan.swing, throw_cfg.finger_lead, &mut |s| {
         record(s, &mut trajectory)
     })?;
@@ -236,5 +249,6 @@ pub fn play(
         rollouts: throw_plan.rollouts,
         predicted_miss_m: throw_plan.predicted_miss,
         trajectory,
+        planned_path,
     })
 }

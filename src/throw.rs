@@ -239,7 +239,7 @@ fn swing_for(
 }
 
 /// Nominal release state of the believed ball for a swing.
-fn nominal_release(swing: &Swing, belief: &Belief) -> BallState {
+pub fn nominal_release(swing: &Swing, belief: &Belief) -> BallState {
     let t: Isometry3<f64> = kinematics::forward(&swing.release);
     let p = (t * Point3::from(belief.ball_in_ee)).coords;
     let tw = kinematics::space_jacobian(&swing.release) * Vector6::from_row_slice(&swing.release_qd);
