@@ -46,6 +46,8 @@ pub struct PlayReport {
     pub peak_joint_speed_frac: [f64; 6],
     pub sim_time_s: f64,
     pub wall_time_s: f64,
+    /// Share of the wall time spent inside `mj_step` (world and planning copies).
+    pub step_share: f64,
     /// Planning: rollouts used and the miss they predicted (m).
     pub rollouts: usize,
     pub predicted_miss_m: f64,
@@ -129,6 +131,7 @@ pub fn play(
         )));
     }
     let wall = Instant::now();
+    let step0 = crate::mujoco::step_seconds_on_this_thread();
     let pick_cfg = PickConfig::default();
     let throw_cfg = ThrowConfig::default();
     placement::set_up(scene, seed, &PlacementConfig::default())?;
@@ -246,6 +249,7 @@ pub fn play(
         peak_joint_speed_frac: stats.peak_speed_fraction,
         sim_time_s: sim_time,
         wall_time_s: wall.elapsed().as_secs_f64(),
+        step_share: (crate::mujoco::step_seconds_on_this_thread() - step0) / wall.elapsed().as_secs_f64(),
         rollouts: throw_plan.rollouts,
         predicted_miss_m: throw_plan.predicted_miss,
         trajectory,

@@ -24,6 +24,8 @@ pub struct EpisodeLine {
     pub miss_m: Option<f64>,
     pub wall_time_s: Option<f64>,
     pub sim_time_s: Option<f64>,
+    #[serde(default)]
+    pub step_share: Option<f64>,
     pub error: Option<String>,
 }
 
@@ -40,6 +42,7 @@ impl EpisodeLine {
             miss_m: Some(r.miss_m),
             wall_time_s: Some(r.wall_time_s),
             sim_time_s: Some(r.sim_time_s),
+            step_share: Some(r.step_share),
             error: None,
         }
     }
@@ -100,6 +103,7 @@ pub fn run(
                                 miss_m: None,
                                 wall_time_s: None,
                                 sim_time_s: None,
+                                step_share: None,
                                 error: Some(e.to_string()),
                             },
                         };
@@ -134,6 +138,8 @@ pub struct Summary {
     pub failed: usize,
     pub failures: Vec<String>,
     pub mean_wall_time_s: f64,
+    /// Mean share of an episode's wall time inside `mj_step`.
+    pub mean_step_share: f64,
 }
 
 impl Summary {
@@ -182,12 +188,20 @@ impl Summary {
             failed: failures.len(),
             failures,
             mean_wall_time_s: if n_wall > 0 { wall / n_wall as f64 } else { 0.0 },
+            mean_step_share: {
+                let v: Vec<f64> = lines.iter().filter_map(|l| l.step_share).collect();
+                if v.is_empty() {
+                    0.0
+                } else {
+                    v.iter().sum::<f64>() / v.len() as f64
+                }
+            },
         }
     }
 
     pub fn to_text(&self) -> String {
         let mut s = format!(
-            "{} episodes: {} hits ({:.1} %), {} in another cup, {} failed; miss mean {:.1} mm, worst {:.1} mm; {:.2} s wall per episode\n",
+            "{} episodes: {} hits ({:.1} %), {} in another cup, {} failed; miss mean {:.1} mm, worst {:.1} mm; {:.2} s wall per episode, {:.0} % of it in mj_step\n",
             self.episodes,
             self.hits,
             100.0 * self.hit_rate,
@@ -195,7 +209,8 @@ impl Summary {
             self.failed,
             1e3 * self.mean_miss_m,
             1e3 * self.worst_miss_m,
-            self.mean_wall_time_s
+            self.mean_wall_time_s,
+            100.0 * self.mean_step_share
         );
         s.push_str("cup  episodes  hits  rate\n");
         for (k, (n, h)) in self.per_cup.iter().enumerate() {

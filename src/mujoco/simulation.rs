@@ -7,6 +7,16 @@ use crate::error::{Error, Result};
 use nalgebra::{Isometry3, Matrix3, Matrix3xX, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3};
 use std::ptr::NonNull;
 
+thread_local! {
+    /// Wall time this thread spent inside `mj_step`, for profiling episodes.
+    static STEP_NANOS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+}
+
+/// Seconds this thread has spent inside `mj_step` so far (all simulations).
+pub fn step_seconds_on_this_thread() -> f64 {
+    STEP_NANOS.with(|n| n.get()) as f64 * 1e-9
+}
+
 /// MuJoCo's warning kinds (`mjtWarning`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Warning {
@@ -156,8 +166,10 @@ impl Simulation {
     /// qpos/qvel/qacc/ctrl); MuJoCo then has already reset the state.
     pub fn step(&mut self) -> Result<()> {
         self.ensure_valid()?;
+        let start = std::time::Instant::now();
         // SAFETY: model and data are valid and belong together; exclusive access.
         let code = unsafe { sys::bp_step(self.model.as_ptr(), self.data.as_ptr()) };
+        STEP_NANOS.with(|n| n.set(n.get() + start.elapsed().as_nanos() as u64));
         self.poisoned = code != 0;
         check("mj_step", code)?;
         self.check_warnings()
