@@ -124,6 +124,27 @@ pub fn play(
     planner: Planner,
     recorder: Option<Recorder>,
 ) -> Result<PlayReport> {
+    play_with(
+        scene,
+        renderer,
+        seed,
+        target,
+        planner,
+        &ThrowConfig::default(),
+        recorder,
+    )
+}
+
+/// [`play`] with a given throw configuration.
+pub fn play_with(
+    scene: &mut Scene,
+    renderer: &mut Renderer,
+    seed: u64,
+    target: usize,
+    planner: Planner,
+    throw_cfg: &ThrowConfig,
+    recorder: Option<Recorder>,
+) -> Result<PlayReport> {
     if target >= NUM_CUPS {
         return Err(Error::Invalid(format!(
             "target cup {target} does not exist: cups are 0..{}",
@@ -133,7 +154,6 @@ pub fn play(
     let wall = Instant::now();
     let step0 = crate::mujoco::step_seconds_on_this_thread();
     let pick_cfg = PickConfig::default();
-    let throw_cfg = ThrowConfig::default();
     placement::set_up(scene, seed, &PlacementConfig::default())?;
     let mut runner = Runner::new(scene, recorder)?;
     runner.wait(0.1)?;
@@ -154,8 +174,8 @@ pub fn play(
         other_ball: others.first().copied(),
     };
     let throw_plan = match planner {
-        Planner::Model => throw::plan_throw(&runner, target, &belief, &throw_cfg)?,
-        Planner::Seed => throw::plan_throw_seed(&runner, target, &belief, &throw_cfg)?,
+        Planner::Model => throw::plan_throw(&runner, target, &belief, throw_cfg)?,
+        Planner::Seed => throw::plan_throw_seed(&runner, target, &belief, throw_cfg)?,
     };
     // World from here on: follow the ball (ground truth, for scoring only).
     let ids = runner.scene.ids.clone();

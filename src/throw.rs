@@ -52,7 +52,7 @@ pub struct ThrowConfig {
 impl Default for ThrowConfig {
     fn default() -> Self {
         ThrowConfig {
-            speed_fraction: 0.95,
+            speed_fraction: 0.99,
             accel_fraction: 0.9,
             release_shape: [-1.75, -0.25, -1.18],
             release_wrist3: 0.0,

@@ -99,7 +99,7 @@ fn dozens_of_episodes_per_ball_all_hit() {
     // next test for the back row).
     let handles: Vec<_> = [
         (BallKind::Seed, vec![0, 1, 2, 3, 4, 5]),
-        (BallKind::Pingpong, vec![0, 1, 2]),
+        (BallKind::Pingpong, vec![0, 1, 2, 3, 4, 5]),
     ]
     .into_iter()
     .map(|(kind, cups)| {
@@ -137,9 +137,15 @@ fn dozens_of_episodes_per_ball_all_hit() {
 fn an_unreachable_cup_is_refused_with_the_numbers() {
     let mut scene = Scene::load(BallKind::Pingpong).unwrap();
     let mut renderer = Renderer::new(scene.sim.model()).unwrap();
-    let err = play::play(&mut scene, &mut renderer, 5, 4, Planner::Model, None)
-        .unwrap_err()
-        .to_string();
+    // A robot allowed only 60 % of its joint speeds cannot reach the back row.
+    let slow = beerpong::throw::ThrowConfig {
+        speed_fraction: 0.6,
+        ..Default::default()
+    };
+    let err = match play::play_with(&mut scene, &mut renderer, 5, 4, Planner::Model, &slow, None) {
+        Ok(r) => panic!("reached cup 4 at 60 % speed: hit {}", r.hit),
+        Err(e) => e.to_string(),
+    };
     assert!(
         err.contains("out of reach") && err.contains("m/s") && err.contains("short"),
         "{err}"
