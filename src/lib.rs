@@ -1,9 +1,12 @@
 //! beerpong: a UR3 arm with a Jaco hand playing beer pong in MuJoCo.
 //!
 //! Data flows one way: world ([`scene::Scene`], a [`mujoco::Simulation`]) →
-//! sensors → brain → actuators → world. Only [`mujoco`] contains `unsafe`.
+//! sensors → brain → actuators → world. The crate denies `unsafe_code`
+//! everywhere but in [`mujoco`], the FFI layer.
 //! Ground truth (`Scene::true_ball_position`) is for the world's mechanics,
 //! scoring and tests only.
+
+#![deny(unsafe_code)]
 
 pub mod ballistics;
 pub mod cli;
@@ -13,6 +16,7 @@ pub mod episode;
 pub mod error;
 pub mod info;
 pub mod kinematics;
+#[allow(unsafe_code)]
 pub mod mujoco;
 pub mod perception;
 pub mod pick;

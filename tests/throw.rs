@@ -95,8 +95,7 @@ fn recorded_free_flights_agree_with_an_independent_integration() {
 
 #[test]
 fn dozens_of_episodes_per_ball_all_hit() {
-    // Seed ball: every cup. Ping-pong: the three cups within reach (see the
-    // next test for the back row).
+    // Every cup, both balls.
     let handles: Vec<_> = [
         (BallKind::Seed, vec![0, 1, 2, 3, 4, 5]),
         (BallKind::Pingpong, vec![0, 1, 2, 3, 4, 5]),
