@@ -64,15 +64,8 @@ impl Trajectory {
                     limits.accel[i]
                 )));
             }
-            let (lo, hi) = limits.position[i];
-            for q in [start[i], goal[i]] {
-                if q < lo || q > hi {
-                    return Err(Error::Invalid(format!(
-                        "joint {} position {q:.3} rad outside its range [{lo:.3}, {hi:.3}]",
-                        i + 1
-                    )));
-                }
-            }
+            limits.check_position(i, start[i])?;
+            limits.check_position(i, goal[i])?;
         }
         Ok(Trajectory {
             start,

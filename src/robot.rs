@@ -66,6 +66,19 @@ pub struct Limits {
 }
 
 impl Limits {
+    /// Whether angle `q` lies in joint `i`'s range (0-based); the error names both.
+    pub fn check_position(&self, i: usize, q: f64) -> Result<()> {
+        let (lo, hi) = self.position[i];
+        if (lo..=hi).contains(&q) {
+            Ok(())
+        } else {
+            Err(Error::Invalid(format!(
+                "joint {} position {q:.3} rad outside its range [{lo:.3}, {hi:.3}]",
+                i + 1
+            )))
+        }
+    }
+
     pub fn from_model(m: &Model, ids: &SceneIds) -> Result<Limits> {
         let missing = |what: &str, i: usize| Error::Invalid(format!("arm joint {} has no {what}", i + 1));
         let mut speed = [0.0; 6];

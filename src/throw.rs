@@ -106,15 +106,8 @@ impl Swing {
         let wind_up: Joints = std::array::from_fn(|i| release[i] - release_qd[i] * tt / 2.0);
         let end: Joints = std::array::from_fn(|i| release[i] + release_qd[i] * tt / 2.0);
         for i in 0..6 {
-            let (lo, hi) = limits.position[i];
-            for q in [wind_up[i], end[i]] {
-                if q < lo || q > hi {
-                    return Err(Error::Invalid(format!(
-                        "swing takes joint {} to {q:.3} rad, outside [{lo:.3}, {hi:.3}]",
-                        i + 1
-                    )));
-                }
-            }
+            limits.check_position(i, wind_up[i])?;
+            limits.check_position(i, end[i])?;
         }
         Ok(Swing {
             wind_up,
@@ -134,13 +127,7 @@ impl Swing {
         let t = steps as f64 * self.dt;
         for i in 0..6 {
             self.wind_up[i] -= self.release_qd[i] * t;
-            let (lo, hi) = limits.position[i];
-            if self.wind_up[i] < lo || self.wind_up[i] > hi {
-                return Err(Error::Invalid(format!(
-                    "a {coast:.3} s coast takes joint {} outside its range",
-                    i + 1
-                )));
-            }
+            limits.check_position(i, self.wind_up[i])?;
         }
         self.coast_steps = steps;
         Ok(self)
