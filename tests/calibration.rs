@@ -141,3 +141,49 @@ fn calibration_is_reproducible() {
     assert_eq!(ca.rms_px.to_bits(), cb.rms_px.to_bits());
     assert_eq!(ca.poses_used, cb.poses_used);
 }
+
+/// The calibration's tour never touches a ball lying anywhere the world
+/// places them (0.22–0.38 m from the base, ±65°): its first pose was once
+/// reached with the elbow dragged along the table, which swept a ball off.
+#[test]
+fn the_calibration_tour_leaves_the_balls_where_they_lie() {
+    use beerpong::brain::knowledge::Knowledge;
+    use beerpong::brain::runner::Runner;
+    use beerpong::world::uncertainty::WorldSpec;
+    let spec = WorldSpec::parse("realistic").unwrap();
+    let mut world = World::load(BallKind::Pingpong, spec)
+        .unwrap()
+        .with_camera()
+        .unwrap();
+    let spots = [
+        (0.22, 60.0),
+        (0.26, -57.0),
+        (0.30, 30.0),
+        (0.30, -25.0),
+        (0.38, 62.0),
+        (0.38, -62.0),
+    ];
+    for pair in spots.chunks(2) {
+        // The world drawn for the episode in which it happened.
+        world.set_up(9665182471527586683).unwrap();
+        let r = BallKind::Pingpong.radius();
+        let placed: Vec<Vector3<f64>> = pair
+            .iter()
+            .map(|(rho, deg)| {
+                let a = f64::to_radians(*deg);
+                Vector3::new(rho * a.cos(), rho * a.sin(), r)
+            })
+            .collect();
+        for (i, p) in placed.iter().enumerate() {
+            world.truth_mut().place_ball(i, *p).unwrap();
+        }
+        let knowledge = Knowledge::load(BallKind::Pingpong).unwrap();
+        let mut runner = Runner::new(&mut world, knowledge.limits);
+        runner.wait(0.1).unwrap();
+        calibration::calibrate(&mut runner, &knowledge, &CalibrationConfig::default()).unwrap();
+        for (i, p) in placed.iter().enumerate() {
+            let moved = (world.truth().true_ball_position(i) - p).xy().norm();
+            assert!(moved < 1e-3, "ball {i} at {p:?} moved {moved} m");
+        }
+    }
+}

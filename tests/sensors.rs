@@ -15,23 +15,30 @@ use std::path::Path;
 /// A world file that draws only `key` (`tests/data/stock.toml`, every
 /// other range at its stock value).
 fn only(dir: &Path, key: &str, value: &str) -> WorldSpec {
+    drawing(dir, &[(key, value)])
+}
+
+/// A world file that draws only the `(key, value)` lines given, every other
+/// range at its stock value.
+fn drawing(dir: &Path, lines: &[(&str, &str)]) -> WorldSpec {
     let stock =
         std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/stock.toml")).unwrap();
-    let mut found = false;
+    let mut found = vec![false; lines.len()];
     let text: String = stock
         .lines()
         .map(|l| {
-            if l.starts_with(&format!("{key} =")) {
-                found = true;
-                format!("{key} = {value}")
-            } else {
-                l.to_owned()
+            for (k, (key, value)) in lines.iter().enumerate() {
+                if l.starts_with(&format!("{key} =")) {
+                    found[k] = true;
+                    return format!("{key} = {value}");
+                }
             }
+            l.to_owned()
         })
         .collect::<Vec<_>>()
         .join("\n");
-    assert!(found, "{key} not in stock.toml");
-    let path = dir.join(format!("{key}.toml"));
+    assert!(found.iter().all(|f| *f), "{lines:?} not all in stock.toml");
+    let path = dir.join(format!("{}.toml", lines[0].0));
     std::fs::write(&path, text).unwrap();
     WorldSpec::parse(path.to_str().unwrap()).unwrap()
 }
@@ -101,4 +108,45 @@ fn encoders_read_the_joints_with_their_drawn_noise() {
     nominal.set_up(4).unwrap();
     nominal.send(&hold).unwrap();
     assert_eq!(nominal.observe().q, nominal.truth().joints().q);
+}
+
+/// Closing on nothing (the arm up, the hand empty), with the largest drawn
+/// latency and the encoders' noise: every finger ramps all the way to its
+/// stop; none is taken for stalled on a ball merely because it answers its
+/// set-points a latency late.
+#[test]
+fn fingers_closing_on_nothing_are_not_taken_for_stalled() {
+    use beerpong::brain::pick::{PickConfig, close_until_contact};
+    use beerpong::brain::runner::FINGERS_OPEN;
+    use beerpong::plant::gripper::finger_contact_angle;
+    let dir = tempfile::tempdir().unwrap();
+    let spec = drawing(
+        dir.path(),
+        &[
+            ("command_latency_s", "[0.008, 0.008]"),
+            ("finger_angle_sigma_rad", "2e-3"),
+        ],
+    );
+    let kind = BallKind::Pingpong;
+    let knowledge = Knowledge::load(kind).unwrap();
+    let mut twin = Twin::load(kind).unwrap();
+    let cfg = PickConfig::default();
+    let stop = finger_contact_angle(kind.radius()) - cfg.finger_clearance;
+    let mut world = World::load(kind, spec).unwrap();
+    for seed in 0..6 {
+        world.set_up(seed).unwrap();
+        let mut runner = Runner::new(&mut world, knowledge.limits);
+        runner.wait(0.1).unwrap();
+        runner.latency_ticks = latency::measure(&mut runner, &mut twin).unwrap();
+        runner.fingers = FINGERS_OPEN;
+        runner.wait(0.5).unwrap();
+        close_until_contact(&mut runner, kind.radius(), &cfg).unwrap();
+        for (i, f) in runner.fingers.iter().enumerate() {
+            eprintln!("seed {seed} finger {i}: set-point {f:.4}, stop {stop:.4}");
+            assert!(
+                *f >= stop - 1e-9,
+                "seed {seed}: finger {i} stopped at {f:.4} rad short of {stop:.4}"
+            );
+        }
+    }
 }

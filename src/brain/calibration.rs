@@ -17,6 +17,7 @@
 //! camera to be placed in the hand first, so the calibration comes before
 //! anything else the camera is used for.
 
+use crate::brain::clearance;
 use crate::brain::kinematics::{self, IkOptions, Joints};
 use crate::brain::knowledge::Knowledge;
 use crate::brain::runner::{FINGERS_OPEN, Runner};
@@ -72,6 +73,9 @@ pub struct CalibrationConfig {
     pub search_radius_px: f64,
     /// Fewest poses for a solution.
     pub min_poses: usize,
+    /// Height above the table (m) that the arm keeps in and between the
+    /// poses: balls lie there.
+    pub clearance: f64,
 }
 
 impl Default for CalibrationConfig {
@@ -103,6 +107,8 @@ impl Default for CalibrationConfig {
             area_ratio: (0.82, 1.15),
             search_radius_px: 20.0,
             min_poses: 6,
+            // The tallest ball (50 mm) and 3 cm to spare.
+            clearance: 0.08,
         }
     }
 }
@@ -162,6 +168,39 @@ fn presenting_pose(ball: &Vector3<f64>, ball_in_ee: &Vector3<f64>) -> Isometry3<
     )
 }
 
+/// Joint angles for `pose` that keep the arm `clearance` above the table,
+/// there and on the way from `start`, nearest `start`: the IK is started
+/// from `start` and from copies of it spread over the joint ranges (the
+/// arm reaches most poses elbow up and elbow down, and only one of them
+/// may keep the elbow off the table).
+fn clear_solution(pose: &Isometry3<f64>, start: &Joints, table_z: f64, clearance: f64) -> Option<Joints> {
+    let opts = IkOptions {
+        restarts: 0,
+        ..IkOptions::default()
+    };
+    let seeds = (0..24).map(|k| -> Joints {
+        std::array::from_fn(|i| {
+            let h = crate::mujoco::halton(k, [2, 3, 5, 7, 11, 13][i]);
+            start[i]
+                + if k == 0 {
+                    0.0
+                } else {
+                    (2.0 * h - 1.0) * std::f64::consts::PI
+                }
+        })
+    });
+    seeds
+        .filter_map(|seed| kinematics::inverse(pose, &seed, &opts).ok())
+        .map(|q| -> Joints { std::array::from_fn(|i| start[i] + kinematics::wrap(q[i] - start[i])) })
+        .filter(|q| q.iter().all(|a| a.abs() <= kinematics::JOINT_LIMIT))
+        .filter(|q| clearance::move_is_clear(start, q, table_z, clearance))
+        .min_by(|a, b| distance(a, start).total_cmp(&distance(b, start)))
+}
+
+fn distance(a: &Joints, b: &Joints) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum()
+}
+
 /// Shows the hand's marker to the camera at each of `cfg.ball_targets`,
 /// measures, and fits the camera. Poses the arm cannot reach, or where the
 /// marker is not wholly in view, are skipped.
@@ -174,7 +213,7 @@ pub fn calibrate(runner: &mut Runner, knowledge: &Knowledge, cfg: &CalibrationCo
     let mut observations = Vec::new();
     for target in &cfg.ball_targets {
         let pose = presenting_pose(target, ball_in_ee);
-        let Ok(q) = kinematics::inverse(&pose, &runner.hold, &IkOptions::default()) else {
+        let Some(q) = clear_solution(&pose, &runner.hold, knowledge.table_top_z, cfg.clearance) else {
             continue;
         };
         runner.move_to(q, cfg.speed_fraction)?;
@@ -316,4 +355,33 @@ pub fn solve(obs: &[Sighting], radius: f64, initial: &PinholeCamera) -> (Pinhole
     camera.rotation = Rotation3::from_matrix(&camera.rotation).into_inner();
     let rms = (cost / obs.len().max(1) as f64).sqrt();
     (camera, rms)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::brain::knowledge::PARK_POSE;
+
+    /// The calibration's tour from the park pose, as planned: every move,
+    /// and the move back to park, keeps the arm clear of the balls.
+    #[test]
+    fn the_calibration_tour_keeps_the_arm_off_the_table() {
+        let cfg = CalibrationConfig::default();
+        let grip = kinematics::grip_in_ee();
+        let mut at = PARK_POSE;
+        let mut reached = 0;
+        for target in &cfg.ball_targets {
+            let pose = presenting_pose(target, &grip);
+            if let Some(q) = clear_solution(&pose, &at, 0.0, cfg.clearance) {
+                assert!(clearance::lowest_point(&q, 0.0) >= cfg.clearance);
+                let ee = kinematics::forward(&q) * Point3::from(grip);
+                assert!((ee.coords - target).norm() < 1e-6);
+                at = q;
+                reached += 1;
+            }
+        }
+        assert!(reached > cfg.min_poses, "only {reached} poses reachable");
+        eprintln!("{reached} of {} poses", cfg.ball_targets.len());
+        assert!(clearance::move_is_clear(&at, &PARK_POSE, 0.0, cfg.clearance));
+    }
 }

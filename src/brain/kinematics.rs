@@ -95,6 +95,18 @@ pub fn forward(theta: &Joints) -> Isometry3<f64> {
     t * home_ee()
 }
 
+/// World positions of the six joints' axis points (Table 1's points, carried
+/// by the joints before each): where the links' joints are.
+pub fn joint_points(theta: &Joints) -> [Vector3<f64>; 6] {
+    let screws = space_screws();
+    let mut t = Isometry3::identity();
+    std::array::from_fn(|i| {
+        let p = (t * Point3::from(Vector3::from(JOINT_POINTS[i]))).coords;
+        t *= screws[i].exp(theta[i]);
+        p
+    })
+}
+
 /// World position of the grip point.
 pub fn grip_position(theta: &Joints) -> Vector3<f64> {
     (forward(theta) * Point3::from(grip_in_ee())).coords

@@ -5,6 +5,7 @@
 
 pub mod ballistics;
 pub mod calibration;
+pub mod clearance;
 pub mod control;
 pub mod kinematics;
 pub mod knowledge;

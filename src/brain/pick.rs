@@ -123,12 +123,19 @@ pub fn close_until_contact(runner: &mut Runner, radius: f64, cfg: &PickConfig) -
     let mut stalled = [false; 3];
     for _ in 0..(1.5 / dt) as usize {
         let s = runner.sense();
+        // The set-points the fingers can have answered by now: those of a
+        // measured latency ago (a finger is not stalled merely because the
+        // latest set-points have not reached it yet).
+        let answered = runner
+            .recent_commands(runner.latency_ticks + 1)
+            .first()
+            .map_or(runner.fingers, |c| c.fingers);
         for (i, done) in stalled.iter_mut().enumerate() {
             if *done {
                 continue;
             }
+            let lagging = answered[i] - s.fingers[i] > cfg.finger_stall_lag;
             let set = &mut runner.fingers[i];
-            let lagging = *set - s.fingers[i] > cfg.finger_stall_lag;
             let arrived = *set >= contact && (s.fingers[i] - contact).abs() < 0.005;
             if lagging || arrived {
                 *done = true;

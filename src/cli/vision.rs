@@ -9,7 +9,6 @@ use crate::harness::images;
 use crate::mujoco::{CameraId, Model, Renderer};
 use crate::plant::Scene;
 use crate::world::placement::{self, PlacementConfig};
-use crate::world::uncertainty::WorldSpec;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -100,6 +99,8 @@ pub struct DetectEvalArgs {
     ball: BallArg,
     #[command(flatten)]
     size: ImageSize,
+    #[command(flatten)]
+    world: WorldArg,
     /// Save each frame as PNG plus `truth.jsonl` here (for benches/).
     #[arg(long)]
     frames: Option<PathBuf>,
@@ -109,7 +110,7 @@ pub struct DetectEvalArgs {
 
 pub fn detect_eval(a: DetectEvalArgs) -> anyhow::Result<()> {
     check_outputs(&[], &[a.frames.as_deref()])?;
-    let mut world = a.ball.world(&WorldSpec::Nominal)?;
+    let mut world = a.ball.world(&a.world.world)?;
     let mut dump = a.frames.as_deref().map(FrameDump::create).transpose()?;
     let cfg = DetectorConfig::default();
     let summary = with_progress(a.seeds.seeds, |tick| {

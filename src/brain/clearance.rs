@@ -1,0 +1,81 @@
+//! Keeping the arm off the table: the lowest surface of the arm in a pose
+//! and along a joint-space move, from the robot's own kinematics.
+//!
+//! A move between poses that are both high can still sweep the elbow along
+//! the table top (the calibration's first presenting pose, reached from home
+//! with the elbow down, did: it scraped the elbow 1 cm over the table and
+//! swept a ball off it). Moves that are not meant to touch anything are
+//! checked here before they are made.
+
+use crate::brain::kinematics::{self, Joints};
+
+/// Radius of the thickest link around a joint's axis point (the UR3's
+/// shoulder and elbow housings, 46 mm: `mjcf/robot.xml`).
+pub const LINK_RADIUS: f64 = 0.046;
+
+/// Radius around the grip point that the open fingers reach (m).
+pub const HAND_RADIUS: f64 = 0.08;
+
+/// Height above the table top (z = `table_z`) of the lowest surface of the
+/// arm from the elbow on (the shoulder and base never move down).
+pub fn lowest_point(q: &Joints, table_z: f64) -> f64 {
+    let joints = kinematics::joint_points(q);
+    let links = joints[2..].iter().map(|p| p.z - LINK_RADIUS);
+    let hand = kinematics::grip_position(q).z - HAND_RADIUS;
+    links.chain(std::iter::once(hand)).fold(f64::INFINITY, f64::min) - table_z
+}
+
+/// Whether the straight joint-space move from `start` to `goal` (the path
+/// every [`crate::brain::control::Trajectory`] takes) keeps the arm at least
+/// `clearance` above the table, checked every 0.02 rad of the largest joint
+/// change.
+pub fn move_is_clear(start: &Joints, goal: &Joints, table_z: f64, clearance: f64) -> bool {
+    let span = (0..6).map(|i| (goal[i] - start[i]).abs()).fold(0.0, f64::max);
+    let n = (span / 0.02).ceil().max(1.0) as usize;
+    (0..=n).all(|k| {
+        let s = k as f64 / n as f64;
+        let q: Joints = std::array::from_fn(|i| start[i] + s * (goal[i] - start[i]));
+        lowest_point(&q, table_z) >= clearance
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn joint_points_at_zero_are_table_1() {
+        let p = kinematics::joint_points(&[0.0; 6]);
+        for (p, t) in p.iter().zip(kinematics::JOINT_POINTS) {
+            assert!((p - nalgebra::Vector3::from(t)).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn the_elbow_follows_the_shoulder() {
+        // Shoulder lift −90°: the upper arm points straight up, the elbow
+        // 0.244 m above the shoulder.
+        let q = [0.0, -std::f64::consts::FRAC_PI_2, 0.0, 0.0, 0.0, 0.0];
+        let elbow = kinematics::joint_points(&q)[2];
+        assert!((elbow.z - (0.152 + 0.244)).abs() < 1e-9, "{elbow}");
+        assert!(elbow.x.abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_stretched_arm_on_the_table_is_not_clear_and_an_upright_one_is() {
+        let flat = [0.0; 6];
+        // Straight out at the shoulder's height: the hand hangs 0.2 m lower.
+        assert!(lowest_point(&flat, 0.0) < 0.1);
+        let up = [
+            0.0,
+            -std::f64::consts::FRAC_PI_2,
+            0.0,
+            -std::f64::consts::FRAC_PI_2,
+            0.0,
+            0.0,
+        ];
+        assert!(lowest_point(&up, 0.0) > 0.3);
+        assert!(!move_is_clear(&up, &flat, 0.0, 0.1));
+        assert!(move_is_clear(&up, &up, 0.0, 0.1));
+    }
+}
