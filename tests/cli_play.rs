@@ -94,7 +94,7 @@ fn check_summary(s: &serde_json::Value, lines: &[serde_json::Value]) {
     assert_eq!(s["failed"], n - ok.len(), "{s}");
     assert!((s["hit_rate"].as_f64().unwrap() - hits as f64 / n as f64).abs() < 1e-12);
     let per_cup = s["per_cup"].as_array().unwrap();
-    assert_eq!(per_cup.len(), beerpong::plant::NUM_CUPS);
+    assert_eq!(per_cup.len(), beerpong::plant::SEED_RACK_CUPS);
     for (c, entry) in per_cup.iter().enumerate() {
         let aimed = lines.iter().filter(|l| l["target"] == c).count();
         let scored = ok.iter().filter(|l| l["target"] == c && hit(l)).count();
@@ -151,7 +151,7 @@ fn sweep_shards_merge_into_one_summary() {
         assert_eq!(got, indices, "{shard}");
         for l in &lines {
             let (seed, target) =
-                beerpong::harness::sweep::episode_seed(42, l["index"].as_u64().unwrap() as usize);
+                beerpong::harness::sweep::episode_seed(42, l["index"].as_u64().unwrap() as usize, 6);
             assert_eq!(
                 (l["seed"].as_u64(), l["target"].as_u64()),
                 (Some(seed), Some(target as u64))

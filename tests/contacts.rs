@@ -6,7 +6,7 @@
 
 use beerpong::Error;
 use beerpong::harness::drop_test::{self, DropReport, Surface, Target};
-use beerpong::plant::{BallKind, NUM_CUPS, Scene};
+use beerpong::plant::{BallKind, SEED_RACK_CUPS, Scene};
 use beerpong::world::scoring::{CUP_INNER_RADIUS, cup_containing};
 use nalgebra::Vector3;
 
@@ -171,7 +171,7 @@ fn throw_into_cup(kind: BallKind, k: usize, speed: f64, angle_deg: f64) -> (Scen
 #[test]
 fn a_ball_that_reaches_the_liquid_comes_to_rest_in_its_cup() {
     for kind in [BallKind::Pingpong, BallKind::Seed] {
-        for k in 0..NUM_CUPS {
+        for k in 0..SEED_RACK_CUPS {
             for (speed, angle) in [(2.0, 0.0), (4.0, 20.0)] {
                 let (scene, p) = throw_into_cup(kind, k, speed, angle);
                 assert_eq!(

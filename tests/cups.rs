@@ -6,7 +6,7 @@
 
 use beerpong::brain::vision::{CupConfig, CupSpec};
 use beerpong::harness::evaluation::{CupSummary, CupsReport, cup_report};
-use beerpong::plant::{BallKind, NUM_CUPS, Scene, mjcf_dir};
+use beerpong::plant::{BallKind, SEED_RACK_CUPS, Scene, mjcf_dir};
 use beerpong::world::World;
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 /// Checks one frame: every cup found, nothing else; returns the errors (mm).
 fn all_found(report: &CupsReport, what: &str) -> Vec<f64> {
     assert_eq!(report.false_positives, 0, "{what}: false cups");
-    assert_eq!(report.cups.len(), NUM_CUPS);
+    assert_eq!(report.cups.len(), SEED_RACK_CUPS);
     report
         .cups
         .iter()
@@ -96,7 +96,7 @@ fn the_checks_alone_keep_only_the_real_cups() {
         .unwrap();
     let (report, _, found) = cup_report(&mut scene, 3, 640, 480, &cfg).unwrap();
     let errors = all_found(&report, "hair trigger");
-    assert_eq!(found.len(), NUM_CUPS);
+    assert_eq!(found.len(), SEED_RACK_CUPS);
     assert!(errors.iter().all(|e| *e <= 0.6), "{errors:?}");
 }
 

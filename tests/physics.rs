@@ -4,7 +4,7 @@
 
 use beerpong::Error;
 use beerpong::mujoco::Simulation;
-use beerpong::plant::{BallKind, NUM_CUPS, Scene};
+use beerpong::plant::{BallKind, SEED_RACK_CUPS, Scene};
 use beerpong::world::scoring::cup_containing;
 use nalgebra::Vector3;
 
@@ -140,7 +140,7 @@ fn with_air_the_ball_falls_short_of_the_parabola() {
 #[test]
 fn a_ball_dropped_above_a_cup_comes_to_rest_inside_it() {
     for kind in [BallKind::Seed, BallKind::Pingpong] {
-        for k in 0..NUM_CUPS {
+        for k in 0..SEED_RACK_CUPS {
             let mut scene = Scene::load(kind).unwrap();
             let rim = scene.sim.site_pose(scene.ids.cups[k].rim).translation.vector;
             scene

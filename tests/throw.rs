@@ -118,7 +118,7 @@ fn dozens_of_episodes_per_ball_all_hit() {
             let mut world = stock_world(kind);
             let mut n = 0;
             for k in 0..24 {
-                let (seed, _) = sweep::episode_seed(7000, k);
+                let (seed, _) = sweep::episode_seed(7000, k, 6);
                 let target = cups[k % cups.len()];
                 let r = play::episode(&mut world, Planner::Model, seed, target).unwrap();
                 assert!(
@@ -182,7 +182,7 @@ fn shards_are_disjoint_and_cover_the_sweep() {
     assert!(sweep::shard_indices(30, (0, 4)).is_err());
     assert!(sweep::shard_indices(30, (5, 4)).is_err());
     // Every cup targeted equally.
-    let targets: Vec<usize> = (0..600).map(|k| sweep::episode_seed(1, k).1).collect();
+    let targets: Vec<usize> = (0..600).map(|k| sweep::episode_seed(1, k, 6).1).collect();
     for c in 0..6 {
         assert_eq!(targets.iter().filter(|t| **t == c).count(), 100);
     }

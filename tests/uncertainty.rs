@@ -7,7 +7,7 @@ use beerpong::brain::throw::Planner;
 use beerpong::harness::drop_test::{self, Surface, Target};
 use beerpong::harness::play;
 use beerpong::plant::gripper::Gripper;
-use beerpong::plant::{BallKind, NUM_CUPS, Scene};
+use beerpong::plant::{BallKind, SEED_RACK_CUPS, Scene};
 use beerpong::world::World;
 use beerpong::world::placement::{self, PlacementConfig};
 use beerpong::world::sensor_noise::EncoderNoise;
@@ -26,12 +26,12 @@ fn draws_are_reproducible_and_within_the_ranges_of_the_file() {
     let c = realistic();
     assert_eq!(c.pingpong.mass_kg, [0.00267, 0.00277], "ITTF T3");
     assert_eq!(c.pingpong.diameter_m, [0.0395, 0.0405], "ITTF T3");
-    let a = c.draw(7, BallKind::Pingpong);
-    assert_eq!(a, c.draw(7, BallKind::Pingpong), "same seed, same draw");
-    assert_ne!(a, c.draw(8, BallKind::Pingpong));
+    let a = c.draw(7, BallKind::Pingpong, 6);
+    assert_eq!(a, c.draw(7, BallKind::Pingpong, 6), "same seed, same draw");
+    assert_ne!(a, c.draw(8, BallKind::Pingpong, 6));
     let inside = |v: f64, r: [f64; 2]| (r[0]..=r[1]).contains(&v);
     for seed in 0..500 {
-        let d = c.draw(seed, BallKind::Pingpong);
+        let d = c.draw(seed, BallKind::Pingpong, 6);
         assert!(inside(d.ball_mass_kg, c.pingpong.mass_kg));
         assert!(inside(d.ball_diameter_m, c.pingpong.diameter_m));
         assert!(inside(d.drag_coefficient, c.pingpong.drag_coefficient));
@@ -47,7 +47,7 @@ fn draws_are_reproducible_and_within_the_ranges_of_the_file() {
         assert!(inside(d.image_noise_sigma, c.image_noise_sigma));
         assert!(inside(d.image_brightness, c.image_brightness));
         assert_eq!(d.encoder, c.encoder);
-        let s = c.draw(seed, BallKind::Seed);
+        let s = c.draw(seed, BallKind::Seed, 6);
         assert_eq!(
             (s.ball_mass_kg, s.ball_diameter_m),
             (0.06545, 0.05),
@@ -60,8 +60,11 @@ fn draws_are_reproducible_and_within_the_ranges_of_the_file() {
         );
     }
     // Bit for bit (Debug prints the shortest round-trip form, -0 apart).
-    assert_eq!(format!("{a:?}"), format!("{:?}", c.draw(7, BallKind::Pingpong)));
-    let b = c.draw(8, BallKind::Pingpong);
+    assert_eq!(
+        format!("{a:?}"),
+        format!("{:?}", c.draw(7, BallKind::Pingpong, 6))
+    );
+    let b = c.draw(8, BallKind::Pingpong, 6);
     assert_ne!(a.table_restitution, b.table_restitution);
     assert_ne!(a.cup_restitution, b.cup_restitution);
     assert_ne!(a.command_latency_s, b.command_latency_s);
@@ -78,7 +81,7 @@ fn the_draws_fill_their_ranges() {
     // the camera's error fills its ball (a uniform ball has 1 - 0.9^3 = 27 %
     // of its points beyond 0.9 R).
     let c = realistic();
-    let draws: Vec<WorldDraw> = (0..2000).map(|s| c.draw(s, BallKind::Pingpong)).collect();
+    let draws: Vec<WorldDraw> = (0..2000).map(|s| c.draw(s, BallKind::Pingpong, 6)).collect();
     let spans = |f: fn(&WorldDraw) -> f64, r: [f64; 2], name: &str| {
         let (lo, hi) = draws
             .iter()
@@ -233,14 +236,14 @@ fn a_draw_changes_the_world_model_and_a_nominal_episode_puts_it_back() {
     let mut scene = Scene::load(BallKind::Pingpong).unwrap();
     scene.world = WorldSpec::Drawn(Box::new(c.clone()));
     placement::set_up(&mut scene, 11, &PlacementConfig::default()).unwrap();
-    let d = c.draw(11, BallKind::Pingpong);
+    let d = c.draw(11, BallKind::Pingpong, 6);
     assert_eq!(scene.drawn.as_ref(), Some(&d));
     let (m, b) = (scene.sim.model(), scene.ids.balls[0]);
     assert_eq!(m.body_mass(b.body), d.ball_mass_kg);
     assert_eq!(m.geom_size(b.geom)[0], d.ball_diameter_m / 2.0);
     assert_eq!(m.geom_fluid(b.geom)[1], d.drag_coefficient / 2.0);
     assert_eq!(m.options().density, 1.2 * d.air_density_scale);
-    for k in 0..NUM_CUPS {
+    for k in 0..SEED_RACK_CUPS {
         let rim = |s: &Scene| s.sim.site_pose(s.ids.cups[k].rim).translation.vector;
         let shift = rim(&scene) - rim(&fresh);
         let o = d.cup_offsets_m[k];
@@ -263,7 +266,7 @@ fn a_draw_changes_the_world_model_and_a_nominal_episode_puts_it_back() {
     assert_eq!(m.geom_size(b.geom), f.geom_size(b.geom));
     assert_eq!(m.geom_fluid(b.geom), f.geom_fluid(b.geom));
     assert_eq!(m.options(), f.options());
-    for k in 0..NUM_CUPS {
+    for k in 0..SEED_RACK_CUPS {
         let site = scene.ids.cups[k].rim;
         assert_eq!(m.site_offset(site), f.site_offset(site));
     }
@@ -280,7 +283,7 @@ fn a_realistic_episode_reports_its_world_and_reproduces_bit_for_bit() {
         play::episode(&mut world, Planner::Model, 5, 2).unwrap()
     };
     let (a, b) = (run(), run());
-    assert_eq!(a.world, Some(realistic().draw(5, BallKind::Pingpong)));
+    assert_eq!(a.world, Some(realistic().draw(5, BallKind::Pingpong, 6)));
     assert_eq!(a.world, b.world);
     assert_eq!(a.trajectory.len(), b.trajectory.len());
     for (x, y) in a.trajectory.iter().zip(&b.trajectory) {
@@ -374,7 +377,7 @@ fn the_drawn_camera_mount_and_release_jitter_reach_the_world() {
     let c = realistic();
     let fresh = Scene::load(BallKind::Pingpong).unwrap();
     let mut scene = Scene::load(BallKind::Pingpong).unwrap();
-    let d = c.draw(21, BallKind::Pingpong);
+    let d = c.draw(21, BallKind::Pingpong, 6);
     uncertainty::apply(&mut scene, &d).unwrap();
     scene.sim.forward().unwrap();
     let cam = scene.ids.overhead;
@@ -427,7 +430,7 @@ fn restore_puts_back_every_value_a_realistic_draw_touched_bit_for_bit() {
     for ball in [BallKind::Pingpong, BallKind::Seed] {
         let fresh = Scene::load(ball).unwrap();
         let mut scene = Scene::load(ball).unwrap();
-        let d = c.draw(33, ball);
+        let d = c.draw(33, ball, 6);
         uncertainty::apply(&mut scene, &d).unwrap();
         let (m, f) = (scene.sim.model(), fresh.sim.model());
         let table = scene.ids.table_top;
@@ -459,7 +462,7 @@ fn restore_puts_back_every_value_a_realistic_draw_touched_bit_for_bit() {
             assert_eq!(m.body_mass(b).to_bits(), f.body_mass(b).to_bits());
             assert_eq!(bits(&m.body_inertia(b)), bits(&f.body_inertia(b)));
         }
-        for k in 0..NUM_CUPS {
+        for k in 0..SEED_RACK_CUPS {
             for s in [scene.ids.cups[k].rim, scene.ids.cups[k].base] {
                 assert_eq!(bits(&m.site_offset(s)), bits(&f.site_offset(s)));
             }
@@ -486,7 +489,7 @@ fn restore_puts_back_every_value_a_realistic_draw_touched_bit_for_bit() {
 fn the_encoder_draw_is_the_files_and_the_nominal_world_has_none() {
     let c = realistic();
     assert!(c.encoder.joint_angle_sigma_rad > 0.0 && c.encoder.finger_angle_sigma_rad > 0.0);
-    let d = c.draw(2, BallKind::Seed);
+    let d = c.draw(2, BallKind::Seed, 6);
     assert_eq!(d.encoder, c.encoder);
     let json = serde_json::to_value(&d).unwrap();
     for key in [

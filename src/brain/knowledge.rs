@@ -9,7 +9,7 @@ use crate::brain::ballistics::FlightModel;
 use crate::brain::kinematics::{self, Joints};
 use crate::brain::limits::Limits;
 use crate::error::Result;
-use crate::plant::{BallKind, NUM_CUPS, Scene, mjcf_dir};
+use crate::plant::{BallKind, Scene, mjcf_dir};
 use nalgebra::Vector3;
 use std::path::PathBuf;
 
@@ -33,7 +33,7 @@ pub struct Knowledge {
     /// The arm's limits, from its own model.
     pub limits: Limits,
     /// Rim centres of the rack it was told about (0 = apex).
-    pub rack: [Vector3<f64>; NUM_CUPS],
+    pub rack: Vec<Vector3<f64>>,
     /// Height of the table top (m), from its own model.
     pub table_top_z: f64,
     /// Nominal flight constants of the ball.
@@ -49,7 +49,12 @@ impl Knowledge {
         let model = load_model(ball)?;
         let m = model.sim.model();
         let limits = Limits::from_model(m, &model.ids)?;
-        let rack = std::array::from_fn(|k| model.sim.site_pose(model.ids.cups[k].rim).translation.vector);
+        let rack = model
+            .ids
+            .cups
+            .iter()
+            .map(|c| model.sim.site_pose(c.rim).translation.vector)
+            .collect();
         let top = model.ids.table_top;
         let table_top_z = model.sim.geom_pose(top).translation.vector.z + m.geom_size(top)[2];
         let marker = m.geom("marker")?;
@@ -82,7 +87,7 @@ pub fn load_model(ball: BallKind) -> Result<Scene> {
 
 /// Rim centres of the rack the robot was told about (0 = apex), from its own
 /// model file.
-pub fn nominal_rack(ball: BallKind) -> Result<[Vector3<f64>; NUM_CUPS]> {
+pub fn nominal_rack(ball: BallKind) -> Result<Vec<Vector3<f64>>> {
     Ok(Knowledge::load(ball)?.rack)
 }
 

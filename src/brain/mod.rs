@@ -30,7 +30,7 @@ use crate::brain::twin::Twin;
 use crate::brain::vision::{CupConfig, CupSpec, PinholeCamera};
 use crate::error::Result;
 use crate::io::{Body, Command, Observation};
-use crate::plant::{BallKind, NUM_CUPS, check_cup};
+use crate::plant::{BallKind, check_cup};
 use nalgebra::{Point3, Vector3};
 
 /// What a brain is asked to do in an episode.
@@ -52,7 +52,7 @@ pub struct BrainLog {
     /// The pick it planned (the detected ball and the joint targets).
     pub pick: Option<PickPlan>,
     /// Where it believed the cups' rims were.
-    pub cups: Option<[Vector3<f64>; NUM_CUPS]>,
+    pub cups: Option<Vec<Vector3<f64>>>,
     /// The throw it planned and its clock at the planned release.
     pub throw: Option<ThrowPlan>,
     pub release_time: Option<f64>,
@@ -157,7 +157,7 @@ impl<T: ThrowPlanner> Player<T> {
         let seen =
             crate::brain::perception::locate_cups(&frame, &CupSpec::NOMINAL, k.table_top_z, &self.cups);
         let cups = believed_rack(&k.rack, &seen, RACK_SEARCH_RADIUS);
-        log.cups = Some(cups);
+        log.cups = Some(cups.clone());
         let (plan, others) = crate::brain::pick::reach_and_close(runner, &frame, k, &self.pick)?;
         let q_grasp = runner.sense().q;
         crate::brain::pick::lift(runner, &plan, &self.pick)?;
@@ -206,7 +206,7 @@ fn planned_path(k: &Knowledge, plan: &ThrowPlan, belief: &Belief) -> Vec<Vector3
 impl<T: ThrowPlanner> Brain for Player<T> {
     fn run(&mut self, body: &mut dyn Body, goal: Goal) -> Result<BrainLog> {
         if let Goal::Throw { cup } = goal {
-            check_cup(cup)?;
+            check_cup(cup, self.knowledge.rack.len())?;
         }
         let mut runner = Runner::new(body, self.knowledge.limits);
         let mut log = BrainLog::default();

@@ -31,12 +31,9 @@ pub fn locate_cups(frame: &CameraFrame, spec: &CupSpec, table_z: f64, cfg: &CupC
 /// sees are paired closest pair first (so a moved cup does not take its
 /// neighbour's rim), up to `max_shift` (m) apart; a cup it does not see
 /// stays where it was told to be.
-pub fn believed_rack<const N: usize>(
-    told: &[Vector3<f64>; N],
-    seen: &[DetectedCup],
-    max_shift: f64,
-) -> [Vector3<f64>; N] {
-    let mut pairs: Vec<(f64, usize, usize)> = (0..N)
+pub fn believed_rack(told: &[Vector3<f64>], seen: &[DetectedCup], max_shift: f64) -> Vec<Vector3<f64>> {
+    let n = told.len();
+    let mut pairs: Vec<(f64, usize, usize)> = (0..n)
         .flat_map(|k| {
             seen.iter()
                 .enumerate()
@@ -45,8 +42,8 @@ pub fn believed_rack<const N: usize>(
         .filter(|(d, _, _)| *d <= max_shift)
         .collect();
     pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut rack = *told;
-    let (mut cup_done, mut rim_used) = ([false; N], vec![false; seen.len()]);
+    let mut rack = told.to_vec();
+    let (mut cup_done, mut rim_used) = (vec![false; n], vec![false; seen.len()]);
     for (_, k, i) in pairs {
         if !cup_done[k] && !rim_used[i] {
             (cup_done[k], rim_used[i]) = (true, true);

@@ -24,7 +24,7 @@ use crate::brain::runner::{FINGERS_OPEN, Runner};
 use crate::brain::twin::{Twin, TwinStart};
 use crate::error::{Error, LimitKind, Result, Unreachable};
 use crate::io::Command;
-use crate::plant::{BallKind, NUM_CUPS, check_cup};
+use crate::plant::{BallKind, check_cup};
 use nalgebra::{Isometry3, Point3, Vector3, Vector6};
 
 /// Lateral offset of the throw plane from the base axis: with θ5 = −π/2 the
@@ -158,12 +158,12 @@ impl Swing {
 }
 
 /// What the robot believes about the ball it holds and the other balls.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct Belief {
     /// Ball centre in the ee frame (M), from the detection at the grasp.
     pub ball_in_ee: Vector3<f64>,
     /// Where the brain believes each cup's rim centre is (0 = apex).
-    pub cups: [Vector3<f64>; NUM_CUPS],
+    pub cups: Vec<Vector3<f64>>,
     /// Where the other ball was detected, if it was.
     pub other_ball: Option<Vector3<f64>>,
     /// The command latency it measured (control ticks).
@@ -374,7 +374,7 @@ pub fn plan_throw_seed(
     belief: &Belief,
     cfg: &ThrowConfig,
 ) -> Result<ThrowPlan> {
-    check_cup(cup)?;
+    check_cup(cup, belief.cups.len())?;
     let rim = belief.cups[cup];
     let limits = runner.limits;
     let dt = runner.period();
@@ -423,7 +423,7 @@ pub fn plan_throw(
     belief: &Belief,
     cfg: &ThrowConfig,
 ) -> Result<ThrowPlan> {
-    check_cup(cup)?;
+    check_cup(cup, belief.cups.len())?;
     let kind = twin.scene().ball_kind;
     let rim = belief.cups[cup];
     let flight = knowledge::flight_model(kind);

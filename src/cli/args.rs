@@ -163,10 +163,10 @@ pub fn parse_cup(s: &str) -> Result<usize, String> {
     let cup = s.parse().map_err(|_| {
         format!(
             "cup must be a whole number from 0 to {}, got {s}",
-            plant::NUM_CUPS - 1
+            plant::SEED_RACK_CUPS - 1
         )
     })?;
-    plant::check_cup(cup).map_err(|e| e.to_string())
+    plant::check_cup(cup, plant::SEED_RACK_CUPS).map_err(|e| e.to_string())
 }
 
 /// Simulated seconds: 0 < T <= 600.

@@ -47,7 +47,9 @@ pub fn play(a: PlayArgs) -> anyhow::Result<()> {
     let mut brain = brain::player(a.ball.ball, a.planner)?;
     let recorder = a.video.recorder(world.truth(), a.frames.as_deref())?;
     let seed = a.seed.seed;
-    let target = a.target.unwrap_or_else(|| play::default_target(seed));
+    let target = a
+        .target
+        .unwrap_or_else(|| play::default_target(seed, world.truth().ids.cups.len()));
     let r = play::play(&mut world, brain.as_mut(), a.planner, seed, target, recorder)?;
     if let Some(path) = &a.trajectory {
         play::write_trajectory_csv(path, &r.trajectory)?;

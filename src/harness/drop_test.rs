@@ -379,7 +379,7 @@ fn ball_adr(scene: &Scene) -> (usize, usize) {
 
 /// The wall segment of `cup` nearest the robot (smallest x).
 fn front_wall(scene: &Scene, cup: usize) -> Result<GeomId> {
-    crate::plant::check_cup(cup)?;
+    crate::plant::check_cup(cup, scene.ids.cups.len())?;
     let m = scene.sim.model();
     let prefix = format!("cup{cup}_wall");
     m.geoms()

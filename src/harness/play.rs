@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::harness::video::Recorder;
 use crate::harness::watch::Watched;
 use crate::io::{Body, Command};
-use crate::plant::{BallKind, NUM_CUPS, check_cup};
+use crate::plant::{BallKind, check_cup};
 use crate::world::World;
 use crate::world::scoring;
 use crate::world::uncertainty::WorldDraw;
@@ -142,9 +142,10 @@ pub fn read_trajectory_csv(path: &std::path::Path) -> Result<Vec<TrajectoryRow>>
         .collect()
 }
 
-/// Target cup for a seed when none is given: every cup equally often.
-pub fn default_target(seed: u64) -> usize {
-    (seed % NUM_CUPS as u64) as usize
+/// Target cup for a seed when none is given, in a rack of `cups`: every
+/// cup equally often.
+pub fn default_target(seed: u64, cups: usize) -> usize {
+    (seed % cups.max(1) as u64) as usize
 }
 
 /// Plays episode `seed` with `brain` aiming at `target`; `recorder`
@@ -157,7 +158,7 @@ pub fn play(
     target: usize,
     recorder: Option<Recorder>,
 ) -> Result<PlayReport> {
-    check_cup(target)?;
+    check_cup(target, world.truth().ids.cups.len())?;
     let wall = Instant::now();
     let step0 = crate::mujoco::step_seconds_on_this_thread();
     world.set_up(seed)?;

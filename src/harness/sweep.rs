@@ -4,7 +4,7 @@
 use crate::brain::throw::Planner;
 use crate::error::{Error, Result};
 use crate::harness::play::{self, PlayReport};
-use crate::plant::{BallKind, NUM_CUPS};
+use crate::plant::{BallKind, SEED_RACK_CUPS};
 use crate::world::World;
 use crate::world::uncertainty::{WorldDraw, WorldSpec};
 use serde::{Deserialize, Serialize};
@@ -54,13 +54,14 @@ impl EpisodeLine {
     }
 }
 
-/// Episode `index` of a sweep: a well-mixed seed, and cups in turn.
-pub fn episode_seed(seed_base: u64, index: usize) -> (u64, usize) {
+/// Episode `index` of a sweep over a rack of `cups`: a well-mixed seed, and
+/// cups in turn.
+pub fn episode_seed(seed_base: u64, index: usize, cups: usize) -> (u64, usize) {
     // SplitMix64: neighbouring indices get unrelated seeds.
     let mut z = seed_base.wrapping_add((index as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    (z ^ (z >> 31), index % NUM_CUPS)
+    (z ^ (z >> 31), index % cups.max(1))
 }
 
 /// The I-th (1-based) of N disjoint slices of a sweep, for batch schedulers;
@@ -213,7 +214,7 @@ pub fn run(
                         let Some(&index) = indices.get(k) else {
                             return Ok(());
                         };
-                        let (seed, target) = episode_seed(seed_base, index);
+                        let (seed, target) = episode_seed(seed_base, index, world.truth().ids.cups.len());
                         let line = match play::play(&mut world, brain.as_mut(), planner, seed, target, None) {
                             Ok(r) => EpisodeLine::from_report(index, &r),
                             Err(e) => EpisodeLine {
@@ -268,7 +269,13 @@ pub struct Summary {
 
 impl Summary {
     pub fn of(lines: &[EpisodeLine]) -> Summary {
-        let mut per_cup = vec![(0, 0); NUM_CUPS];
+        let cups = lines
+            .iter()
+            .map(|l| l.target + 1)
+            .max()
+            .unwrap_or(0)
+            .max(SEED_RACK_CUPS);
+        let mut per_cup = vec![(0, 0); cups];
         let mut misses = Vec::new();
         let (mut hits, mut other, mut wall, mut n_wall) = (0, 0, 0.0, 0);
         let mut failures = Vec::new();
@@ -380,11 +387,11 @@ mod tests {
         EpisodeLine {
             index,
             seed: 7 + index as u64,
-            target: index % NUM_CUPS,
+            target: index % SEED_RACK_CUPS,
             ball: BallKind::Seed,
             planner: Planner::Model,
             hit: Some(hit),
-            landed_cup: hit.then_some(index % NUM_CUPS),
+            landed_cup: hit.then_some(index % SEED_RACK_CUPS),
             miss_m: Some(0.01),
             wall_time_s: Some(1.0),
             sim_time_s: Some(4.0),

@@ -56,18 +56,19 @@ pub const ARM_JOINTS: [&str; 6] = [
 ];
 /// Names of the finger joints and their position actuators.
 pub const FINGERS: [&str; 3] = ["finger_1", "finger_2", "finger_3"];
-/// Number of cups.
-pub const NUM_CUPS: usize = 6;
+/// Number of cups of the seed's rack (3-2-1).
+pub const SEED_RACK_CUPS: usize = 6;
 /// Number of balls.
 pub const NUM_BALLS: usize = 2;
 
-/// Checks a cup index (0 = apex, up to `NUM_CUPS - 1`): the one check for
-/// targets, from the command line to the throw planners.
-pub fn check_cup(cup: usize) -> Result<usize> {
-    if cup < NUM_CUPS {
+/// Checks a cup index (0 = apex, up to `count - 1`) against a rack of
+/// `count` cups: the one check for targets, from the command line to the
+/// throw planners.
+pub fn check_cup(cup: usize, count: usize) -> Result<usize> {
+    if cup < count {
         Ok(cup)
     } else {
-        Err(Error::UnknownCup { cup, count: NUM_CUPS })
+        Err(Error::UnknownCup { cup, count })
     }
 }
 
@@ -100,7 +101,8 @@ pub struct SceneIds {
     pub hand: BodyId,
     pub grasp: EqualityId,
     pub balls: [Ball; NUM_BALLS],
-    pub cups: [Cup; NUM_CUPS],
+    /// The cups, `cup0` on (as many as the model names).
+    pub cups: Vec<Cup>,
     pub table_top: GeomId,
     pub overhead: CameraId,
     pub broadcast: CameraId,
@@ -124,12 +126,11 @@ impl SceneIds {
                 joint: m.joint(&name)?,
             })
         };
-        let cup = |i: usize| -> Result<Cup> {
-            Ok(Cup {
-                base: m.site(&format!("cup{i}_base"))?,
-                rim: m.site(&format!("cup{i}_rim"))?,
-            })
+        let cup = |i: usize| -> Option<Result<Cup>> {
+            let rim = m.site(&format!("cup{i}_rim")).ok()?;
+            Some(m.site(&format!("cup{i}_base")).map(|base| Cup { base, rim }))
         };
+        let cups = (0..).map_while(cup).collect::<Result<Vec<_>>>()?;
         Ok(SceneIds {
             arm_joints,
             arm_actuators: [a[0], a[1], a[2], a[3], a[4], a[5]],
@@ -140,7 +141,7 @@ impl SceneIds {
             hand: m.body("hand")?,
             grasp: m.equality("grasp")?,
             balls: [ball(0)?, ball(1)?],
-            cups: [cup(0)?, cup(1)?, cup(2)?, cup(3)?, cup(4)?, cup(5)?],
+            cups,
             table_top: m.geom("table_top")?,
             overhead: m.camera("overhead")?,
             broadcast: m.camera("broadcast")?,

@@ -85,10 +85,14 @@ pub fn set_up(scene: &mut Scene, seed: u64, cfg: &PlacementConfig) -> Result<[Ve
     let before = scene.drawn.take();
     scene.drawn = match &scene.world {
         WorldSpec::Nominal => None,
-        WorldSpec::Drawn(config) => Some(config.draw(seed, scene.ball_kind)),
+        WorldSpec::Drawn(config) => Some(config.draw(seed, scene.ball_kind, scene.ids.cups.len())),
         WorldSpec::Isolated(config, source) => {
             let stock = uncertainty::stock_draw(scene)?;
-            Some(config.draw(seed, scene.ball_kind).isolate(*source, &stock))
+            Some(
+                config
+                    .draw(seed, scene.ball_kind, scene.ids.cups.len())
+                    .isolate(*source, &stock),
+            )
         }
     };
     match (scene.drawn.clone(), before) {

@@ -1,7 +1,7 @@
 //! Where a ball ended up: inside which cup, if any. Uses the known static
 //! scene (cup poses and dimensions from the model) and a ball position.
 
-use crate::plant::{NUM_CUPS, Scene};
+use crate::plant::Scene;
 use nalgebra::Vector3;
 
 /// Inner radius of a cup's wall at the rim (0.04 m outer, 3 mm wall).
@@ -9,7 +9,7 @@ pub const CUP_INNER_RADIUS: f64 = 0.037;
 
 /// The cup whose volume (below the rim, within the wall) contains `p`.
 pub fn cup_containing(scene: &Scene, p: &Vector3<f64>) -> Option<usize> {
-    (0..NUM_CUPS).find(|&k| {
+    (0..scene.ids.cups.len()).find(|&k| {
         let cup = &scene.ids.cups[k];
         let base = scene.sim.site_pose(cup.base).translation.vector;
         let rim = scene.sim.site_pose(cup.rim).translation.vector;

@@ -8,7 +8,7 @@
 
 use crate::error::{Error, Result};
 use crate::mujoco::{ActuatorId, BodyId, CameraId, GeomId, Model, SiteId};
-use crate::plant::{BallKind, NUM_CUPS, Scene, SceneIds, mjcf_dir};
+use crate::plant::{BallKind, Scene, SceneIds, mjcf_dir};
 use crate::world::sensor_noise::EncoderNoise;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
@@ -237,8 +237,8 @@ impl WorldConfig {
         Ok(())
     }
 
-    /// The draw for episode `seed`.
-    pub fn draw(&self, seed: u64, ball: BallKind) -> WorldDraw {
+    /// The draw for episode `seed` in a scene of `cups` cups.
+    pub fn draw(&self, seed: u64, ball: BallKind, cups: usize) -> WorldDraw {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(DRAW_STREAM);
         let mut u = |r: Range| r[0] + (r[1] - r[0]) * rng.random::<f64>();
@@ -249,14 +249,16 @@ impl WorldConfig {
         let (mass_kg, diameter_m, drag_coefficient) = (u(b.mass_kg), u(b.diameter_m), u(b.drag_coefficient));
         let air_density_scale = u(self.air_density_scale);
         let servo_gain_scale = std::array::from_fn(|_| u(self.servo_gain_scale));
-        let cup_offsets_m = std::array::from_fn(|_| {
-            // Uniform over the disc: radius ∝ √u.
-            let (r, a) = (
-                self.cup_jitter_m * u([0.0, 1.0]).sqrt(),
-                u([0.0, std::f64::consts::TAU]),
-            );
-            [r * a.cos(), r * a.sin()]
-        });
+        let cup_offsets_m = (0..cups)
+            .map(|_| {
+                // Uniform over the disc: radius ∝ √u.
+                let (r, a) = (
+                    self.cup_jitter_m * u([0.0, 1.0]).sqrt(),
+                    u([0.0, std::f64::consts::TAU]),
+                );
+                [r * a.cos(), r * a.sin()]
+            })
+            .collect();
         // Drawn after the first draws, which keep their numbers.
         let (table_restitution, cup_restitution) = (u(b.table_restitution), u(b.cup_restitution));
         let command_latency_s = u(self.command_latency_s);
@@ -352,7 +354,7 @@ pub struct WorldDraw {
     pub drag_coefficient: f64,
     pub air_density_scale: f64,
     /// Each cup's shift from its rack spot (x, y), m.
-    pub cup_offsets_m: [[f64; 2]; NUM_CUPS],
+    pub cup_offsets_m: Vec<[f64; 2]>,
     pub servo_gain_scale: [f64; 6],
     /// The ball's coefficient of restitution on the table (the contact's).
     pub table_restitution: f64,
@@ -388,7 +390,7 @@ impl WorldDraw {
                 (d.table_restitution, d.cup_restitution) = (self.table_restitution, self.cup_restitution)
             }
             Source::Air => d.air_density_scale = self.air_density_scale,
-            Source::Cups => d.cup_offsets_m = self.cup_offsets_m,
+            Source::Cups => d.cup_offsets_m = self.cup_offsets_m.clone(),
             Source::Servos => d.servo_gain_scale = self.servo_gain_scale,
             Source::Encoders => d.encoder = self.encoder,
             Source::Latency => d.command_latency_s = self.command_latency_s,
@@ -442,7 +444,7 @@ impl Nominal {
             name.and_then(|n| n.strip_prefix("cup"))
                 .and_then(|n| n.split_once('_'))
                 .and_then(|(k, _)| k.parse::<usize>().ok())
-                .filter(|k| *k < NUM_CUPS)
+                .filter(|k| *k < ids.cups.len())
         };
         Nominal {
             balls: ids
@@ -543,7 +545,7 @@ pub fn stock_draw(scene: &Scene) -> Result<WorldDraw> {
         ball_diameter_m: 2.0 * radius,
         drag_coefficient: 2.0 * blunt,
         air_density_scale: 1.0,
-        cup_offsets_m: [[0.0; 2]; NUM_CUPS],
+        cup_offsets_m: vec![[0.0; 2]; scene.ids.cups.len()],
         servo_gain_scale: [1.0; 6],
         table_restitution: solref_restitution(n.table.1),
         cup_restitution: n.cup_surfaces.first().map_or(0.0, |c| solref_restitution(c.1)),
