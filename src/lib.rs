@@ -21,6 +21,7 @@ pub mod cli;
 pub mod error;
 pub mod harness;
 pub mod io;
+pub mod layout;
 #[allow(unsafe_code)]
 pub mod mujoco;
 pub mod plant;

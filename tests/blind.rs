@@ -199,6 +199,10 @@ fn the_brain_cannot_name_the_world_or_the_harness() {
         "scene.xml",
         "scene_pingpong.xml",
         "scene_path",
+        // The world's side of the scene assembly (`plant::equipment`).
+        "Side::World",
+        "cups_file",
+        "load_layout",
     ];
     for file in files {
         let text = std::fs::read_to_string(&file).unwrap();

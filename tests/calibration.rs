@@ -107,7 +107,7 @@ fn calibration_finds_a_camera_mount_the_brain_was_not_told_about() {
     assert!(dp < 1e-3, "position error {dp}");
     assert!(da < 0.05, "rotation error {da}");
     // The nominal pose is off by the perturbation (measured 8.1 mm, 0.36 deg).
-    let nominal = calibration::nominal_camera(640, 480);
+    let nominal = calibration::nominal_camera(beerpong::layout::Table::Seed, 640, 480);
     let (np, na) = pose_error(&nominal, &truth);
     eprintln!(
         "nominal: position error {:.3} mm, rotation error {:.4} deg",

@@ -7,7 +7,10 @@
 use beerpong::Error;
 use beerpong::harness::drop_test::{self, DropReport, Surface, Target};
 use beerpong::plant::{BallKind, SEED_RACK_CUPS, Scene};
-use beerpong::world::scoring::{CUP_INNER_RADIUS, cup_containing};
+use beerpong::world::scoring::cup_containing;
+
+/// Inner radius of the seed table's cups at the rim.
+const CUP_INNER_RADIUS: f64 = 0.037;
 use nalgebra::Vector3;
 
 const SPEEDS: [f64; 5] = [1.0, 2.0, 3.0, 4.0, 5.0];

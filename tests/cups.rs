@@ -4,7 +4,7 @@
 //!
 //! Figures: `cargo test --release --test cups -- --nocapture` prints them.
 
-use beerpong::brain::vision::{CupConfig, CupSpec};
+use beerpong::brain::vision::CupConfig;
 use beerpong::harness::evaluation::{CupSummary, CupsReport, cup_report};
 use beerpong::plant::{BallKind, SEED_RACK_CUPS, Scene, mjcf_dir};
 use beerpong::world::World;
@@ -154,7 +154,7 @@ fn a_cup_moved_in_the_world_is_found_where_it_now_is() {
     let errors = all_found(&after, "cup 0 moved");
     // The world moved (ground truth)...
     let truth = Vector3::from(after.cups[0].truth);
-    assert!((truth - Vector3::new(1.44, 0.0, CupSpec::NOMINAL.height)).norm() < 1e-9);
+    assert!((truth - Vector3::new(1.44, 0.0, beerpong::layout::Table::Seed.cup().height)).norm() < 1e-9);
     // ... and the detector saw it move: 6 cm towards the robot, to 2 mm.
     assert!(errors[0] <= 0.5, "moved cup off by {:.2} mm", errors[0]);
     let shift =

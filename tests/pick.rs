@@ -241,7 +241,7 @@ fn pick_all(kind: BallKind, seeds: std::ops::Range<u64>) -> Vec<PickReport> {
         .unwrap()
         .with_camera()
         .unwrap();
-    let mut brain = beerpong::brain::player(kind, Planner::Model).unwrap();
+    let mut brain = beerpong::brain::player(kind, Default::default(), Planner::Model).unwrap();
     seeds
         .map(|s| run_pick(&mut world, brain.as_mut(), s, &PickConfig::default(), None).unwrap())
         .collect()

@@ -23,6 +23,7 @@ use crate::brain::knowledge::Knowledge;
 use crate::brain::runner::{FINGERS_OPEN, Runner};
 use crate::brain::vision::{DetectorConfig, PinholeCamera, detect_balls};
 use crate::error::{Error, Result};
+use crate::layout::Table;
 use nalgebra::{
     DMatrix, DVector, Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3,
 };
@@ -33,17 +34,15 @@ use serde::Serialize;
 /// calibrated here, only the mount).
 pub const NOMINAL_FOVY_DEG: f64 = 40.0;
 
-/// The nominal mount: the optical centre 2 m above the table's middle line.
-pub const NOMINAL_POSITION: [f64; 3] = [0.815, 0.0, 2.0];
-
-/// The nominal camera: at [`NOMINAL_POSITION`], looking straight down, image
-/// +x = world +x, image up = world +y (what the mount drawing says).
-pub fn nominal_camera(width: u32, height: u32) -> PinholeCamera {
+/// The nominal camera over `table` (the mount drawing: the optical centre
+/// over the table's middle line, `layout::Table::overhead_camera`), looking
+/// straight down, image +x = world +x, image up = world +y.
+pub fn nominal_camera(table: Table, width: u32, height: u32) -> PinholeCamera {
     PinholeCamera::from_pose(
         width,
         height,
         NOMINAL_FOVY_DEG,
-        Vector3::from(NOMINAL_POSITION),
+        Vector3::from(table.overhead_camera()),
         Matrix3::identity(),
     )
 }
@@ -156,8 +155,8 @@ impl Calibration {
 /// camera:
 /// the camera then looks into the hand along its axis, the palm behind the
 /// ball and the three fingers spread evenly around it.
-fn presenting_pose(ball: &Vector3<f64>, ball_in_ee: &Vector3<f64>) -> Isometry3<f64> {
-    let x = (Vector3::from(NOMINAL_POSITION) - ball).normalize();
+fn presenting_pose(ball: &Vector3<f64>, ball_in_ee: &Vector3<f64>, camera: &Vector3<f64>) -> Isometry3<f64> {
+    let x = (camera - ball).normalize();
     let y = (-Vector3::z() + x * x.z).normalize();
     let z = x.cross(&y);
     let r = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z]));
@@ -208,11 +207,11 @@ pub fn calibrate(runner: &mut Runner, knowledge: &Knowledge, cfg: &CalibrationCo
     let (w, h) = cfg.image_size;
     let radius = knowledge.marker_radius;
     let ball_in_ee = &knowledge.marker_in_ee;
-    let nominal = nominal_camera(w, h);
+    let nominal = nominal_camera(knowledge.layout.table, w, h);
     runner.fingers = FINGERS_OPEN;
     let mut observations = Vec::new();
     for target in &cfg.ball_targets {
-        let pose = presenting_pose(target, ball_in_ee);
+        let pose = presenting_pose(target, ball_in_ee, &nominal.position);
         let Some(q) = clear_solution(&pose, &runner.hold, knowledge.table_top_z, cfg.clearance) else {
             continue;
         };
@@ -371,7 +370,7 @@ mod tests {
         let mut at = PARK_POSE;
         let mut reached = 0;
         for target in &cfg.ball_targets {
-            let pose = presenting_pose(target, &grip);
+            let pose = presenting_pose(target, &grip, &Vector3::from(Table::Seed.overhead_camera()));
             if let Some(q) = clear_solution(&pose, &at, 0.0, cfg.clearance) {
                 assert!(clearance::lowest_point(&q, 0.0) >= cfg.clearance);
                 let ee = kinematics::forward(&q) * Point3::from(grip);

@@ -1,6 +1,7 @@
 //! What the robot's brain knows before it looks: its own model files (a
-//! nominal copy of itself and of the rack it was told about — never the
-//! world's files) and nominal physical constants, each with its source.
+//! nominal copy of itself and of the table — never the world's files), the
+//! rack it was told about (the rules' nominal layout, [`crate::layout`]) and
+//! nominal physical constants, each with its source.
 //!
 //! The world may differ from all of this (a moved cup, another drag); the
 //! brain learns such differences only through its sensors.
@@ -9,9 +10,10 @@ use crate::brain::ballistics::FlightModel;
 use crate::brain::kinematics::{self, Joints};
 use crate::brain::limits::Limits;
 use crate::error::Result;
+use crate::layout::{CupSpec, Layout, Table};
+use crate::plant::equipment::{self, Side};
 use crate::plant::{BallKind, Scene, mjcf_dir};
 use nalgebra::Vector3;
-use std::path::PathBuf;
 
 /// Where the arm waits while the camera looks: upright, out of the
 /// overhead camera's view of the table. (The world starts its episodes
@@ -32,8 +34,13 @@ pub struct Knowledge {
     pub ball: BallKind,
     /// The arm's limits, from its own model.
     pub limits: Limits,
-    /// Rim centres of the rack it was told about (0 = apex).
+    /// The table and rack it was told about.
+    pub layout: Layout,
+    /// Rim centres of the rack it was told about (0 = apex); empty for a
+    /// random rack, whose cups it must find.
     pub rack: Vec<Vector3<f64>>,
+    /// The cups' nominal dimensions.
+    pub cup: CupSpec,
     /// Height of the table top (m), from its own model.
     pub table_top_z: f64,
     /// Nominal flight constants of the ball.
@@ -45,15 +52,22 @@ pub struct Knowledge {
 }
 
 impl Knowledge {
+    /// For the stock layout (the seed's table and rack).
     pub fn load(ball: BallKind) -> Result<Knowledge> {
-        let model = load_model(ball)?;
+        Knowledge::for_layout(ball, Layout::default())
+    }
+
+    /// For a table and the rack it was told about.
+    pub fn for_layout(ball: BallKind, layout: Layout) -> Result<Knowledge> {
+        let model = load_model(ball, layout.table)?;
         let m = model.sim.model();
         let limits = Limits::from_model(m, &model.ids)?;
-        let rack = model
-            .ids
-            .cups
+        let cup = layout.table.cup();
+        let rack = layout
+            .told_rack()
+            .unwrap_or_default()
             .iter()
-            .map(|c| model.sim.site_pose(c.rim).translation.vector)
+            .map(|[x, y]| Vector3::new(*x, *y, cup.height))
             .collect();
         let top = model.ids.table_top;
         let table_top_z = model.sim.geom_pose(top).translation.vector.z + m.geom_size(top)[2];
@@ -62,7 +76,9 @@ impl Knowledge {
         Ok(Knowledge {
             ball,
             limits,
+            layout,
             rack,
+            cup,
             table_top_z,
             flight: flight_model(ball),
             marker_radius: m.geom_size(marker)[0],
@@ -71,22 +87,20 @@ impl Knowledge {
     }
 }
 
-/// The brain's own scene file: its nominal robot, the ball's nominal spec and
-/// `brain_rack.xml`, the rack it was told about.
-pub fn model_path(ball: BallKind) -> PathBuf {
-    mjcf_dir().join(match ball {
-        BallKind::Seed => "brain_seed.xml",
-        BallKind::Pingpong => "brain_pingpong.xml",
-    })
+/// Loads the brain's own model (for planning rollouts): its nominal robot,
+/// the ball's nominal spec and the table (`brain_seed.xml`,
+/// `brain_pingpong.xml` for the seed's table; assembled by
+/// [`equipment::root_xml`] for another).
+pub fn load_model(ball: BallKind, table: Table) -> Result<Scene> {
+    let layout = Layout {
+        table,
+        ..Layout::default()
+    };
+    let (vfs, root) = equipment::scene_tree(&mjcf_dir(), ball, layout, Side::Brain)?;
+    Scene::from_model(crate::mujoco::Model::from_vfs(&vfs, &root)?, ball)
 }
 
-/// Loads the brain's own model (for planning rollouts).
-pub fn load_model(ball: BallKind) -> Result<Scene> {
-    Scene::from_path(model_path(ball), ball)
-}
-
-/// Rim centres of the rack the robot was told about (0 = apex), from its own
-/// model file.
+/// Rim centres of the stock rack the robot is told about (0 = apex).
 pub fn nominal_rack(ball: BallKind) -> Result<Vec<Vector3<f64>>> {
     Ok(Knowledge::load(ball)?.rack)
 }

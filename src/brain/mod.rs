@@ -7,6 +7,7 @@ pub mod ballistics;
 pub mod calibration;
 pub mod clearance;
 pub mod control;
+pub mod game;
 pub mod kinematics;
 pub mod knowledge;
 pub mod latency;
@@ -22,14 +23,15 @@ use crate::brain::calibration::{CalibrationConfig, calibrate};
 use crate::brain::control::TrackingStats;
 
 use crate::brain::knowledge::{Knowledge, PARK_POSE};
-use crate::brain::perception::believed_rack;
+use crate::brain::perception::CameraFrame;
 use crate::brain::pick::{PickConfig, PickPlan};
 use crate::brain::runner::Runner;
 use crate::brain::throw::{Belief, ModelPlanner, Planner, SeedPlanner, ThrowConfig, ThrowPlan, ThrowPlanner};
 use crate::brain::twin::Twin;
-use crate::brain::vision::{CupConfig, CupSpec, PinholeCamera};
+use crate::brain::vision::{CupConfig, PinholeCamera};
 use crate::error::Result;
 use crate::io::{Body, Command, Observation};
+use crate::layout::Layout;
 use crate::plant::{BallKind, check_cup};
 use nalgebra::{Point3, Vector3};
 
@@ -40,6 +42,8 @@ pub enum Goal {
     Pick,
     /// Pick a ball up and throw it into cup `cup` (0 = apex).
     Throw { cup: usize },
+    /// Play a game: throw until no cup is left or `max_throws` are spent.
+    Game { max_throws: usize },
 }
 
 /// What a brain tells of its episode: its own beliefs and plans (never
@@ -62,6 +66,11 @@ pub struct BrainLog {
     pub tracking: TrackingStats,
     /// The command latency it measured (control ticks).
     pub latency_ticks: Option<usize>,
+    /// A game's throws, as the robot saw them, and what it learned.
+    pub throws: Vec<game::ThrowRecord>,
+    pub residual: game::Residual,
+    /// Whether it saw no cup left at its last look.
+    pub cleared: bool,
 }
 
 /// A robot program: given its body and a goal, it runs until it is done.
@@ -112,20 +121,28 @@ pub struct Player<T: ThrowPlanner> {
     pub camera_size: (u32, u32),
 }
 
-/// The player for `planner`, loaded from the brain's own files.
-pub fn player(ball: BallKind, planner: Planner) -> Result<Box<dyn Brain + Send>> {
+/// The player for `planner`, loaded from the brain's own files and told
+/// the `layout`.
+pub fn player(ball: BallKind, layout: Layout, planner: Planner) -> Result<Box<dyn Brain + Send>> {
+    let model = || ModelPlanner::on(ball, layout.table);
     Ok(match planner {
-        Planner::Model => Box::new(Player::new(ball, ModelPlanner::new(ball)?)?),
-        Planner::Seed => Box::new(Player::new(ball, SeedPlanner { ball })?),
+        Planner::Model => Box::new(Player::told(ball, layout, model()?)?),
+        Planner::Seed => Box::new(Player::told(ball, layout, SeedPlanner { ball })?),
     })
 }
 
 impl<T: ThrowPlanner> Player<T> {
+    /// A player told the stock layout (the seed's table and rack).
     pub fn new(ball: BallKind, planner: T) -> Result<Player<T>> {
+        Player::told(ball, Layout::default(), planner)
+    }
+
+    /// A player told `layout`.
+    pub fn told(ball: BallKind, layout: Layout, planner: T) -> Result<Player<T>> {
         Ok(Player {
-            knowledge: Knowledge::load(ball)?,
+            knowledge: Knowledge::for_layout(ball, layout)?,
             planner,
-            twin: Twin::load(ball)?,
+            twin: Twin::for_table(ball, layout.table)?,
             pick: PickConfig::default(),
             throw: ThrowConfig::default(),
             calibration: CalibrationConfig::default(),
@@ -141,6 +158,14 @@ impl<T: ThrowPlanner> Player<T> {
     /// Measures the latency, calibrates the camera, parks, looks at the
     /// table and picks.
     fn calibrate_look_pick(&mut self, runner: &mut Runner, log: &mut BrainLog) -> Result<Belief> {
+        let camera = self.prepare(runner, log)?;
+        let (belief, _) = self.look_and_pick(runner, &camera, None, log)?;
+        Ok(belief)
+    }
+
+    /// Measures the command latency and calibrates the camera; returns the
+    /// camera at the looks' image size.
+    fn prepare(&mut self, runner: &mut Runner, log: &mut BrainLog) -> Result<PinholeCamera> {
         runner.wait(0.1)?;
         let latency_ticks = latency::measure(runner, &mut self.twin)?;
         runner.latency_ticks = latency_ticks;
@@ -151,14 +176,58 @@ impl<T: ThrowPlanner> Player<T> {
         let camera = calibration.camera_at(self.camera_size.0, self.camera_size.1);
         log.calibration_rms_px = Some(calibration.rms_px);
         log.camera = Some(camera.clone());
+        Ok(camera)
+    }
+
+    /// Parks, looks at the table, picks the nearest ball.
+    fn look_and_pick(
+        &mut self,
+        runner: &mut Runner,
+        camera: &PinholeCamera,
+        told: Option<&[Vector3<f64>]>,
+        log: &mut BrainLog,
+    ) -> Result<(Belief, Vec<bool>)> {
+        let (frame, cups, present) = self.look_at_table(runner, camera, told)?;
+        log.cups = Some(cups.clone());
+        Ok((self.pick_from(runner, &frame, cups, log)?, present))
+    }
+
+    /// Parks and looks: the image, the cups (paired with `told`, or the
+    /// rack it was told, or as it sees them) and which of them it saw.
+    fn look_at_table(
+        &mut self,
+        runner: &mut Runner,
+        camera: &PinholeCamera,
+        told: Option<&[Vector3<f64>]>,
+    ) -> Result<(CameraFrame, Vec<Vector3<f64>>, Vec<bool>)> {
+        let k = &self.knowledge;
         runner.move_to(PARK_POSE, self.pick.speed_fraction)?;
         runner.wait(0.2)?;
-        let frame = crate::brain::pick::look(runner, &camera)?;
-        let seen =
-            crate::brain::perception::locate_cups(&frame, &CupSpec::NOMINAL, k.table_top_z, &self.cups);
-        let cups = believed_rack(&k.rack, &seen, RACK_SEARCH_RADIUS);
-        log.cups = Some(cups.clone());
-        let (plan, others) = crate::brain::pick::reach_and_close(runner, &frame, k, &self.pick)?;
+        let frame = crate::brain::pick::look(runner, camera)?;
+        let seen = crate::brain::perception::locate_cups(&frame, &k.cup, k.table_top_z, &self.cups);
+        let told = told.unwrap_or(&k.rack);
+        let (cups, present) = if told.is_empty() {
+            let cups = crate::brain::perception::rack_as_seen(&seen);
+            let present = vec![true; cups.len()];
+            (cups, present)
+        } else {
+            crate::brain::perception::rack_present(told, &seen, RACK_SEARCH_RADIUS)
+        };
+        Ok((frame, cups, present))
+    }
+
+    /// Picks the nearest ball seen in `frame`; the belief the throw starts
+    /// from.
+    fn pick_from(
+        &mut self,
+        runner: &mut Runner,
+        frame: &CameraFrame,
+        cups: Vec<Vector3<f64>>,
+        log: &mut BrainLog,
+    ) -> Result<Belief> {
+        let latency_ticks = runner.latency_ticks;
+        let k = &self.knowledge;
+        let (plan, others) = crate::brain::pick::reach_and_close(runner, frame, k, &self.pick)?;
         let q_grasp = runner.sense().q;
         crate::brain::pick::lift(runner, &plan, &self.pick)?;
         log.pick = Some(plan);
@@ -170,6 +239,55 @@ impl<T: ThrowPlanner> Player<T> {
             other_ball: others.first().copied(),
             latency_ticks,
         })
+    }
+
+    /// A game: after the latency test and the calibration, rounds of look,
+    /// pick, choose, throw and watch, learning from each throw, until no
+    /// cup is left or `max_throws` are spent. A look that finds no ball
+    /// (the ball boy has not put it back yet) waits and looks again.
+    fn play_game(&mut self, runner: &mut Runner, max_throws: usize, log: &mut BrainLog) -> Result<()> {
+        let camera = self.prepare(runner, log)?;
+        let mut told: Option<Vec<Vector3<f64>>> = None;
+        let mut misses_in_a_row = 0;
+        while log.throws.len() < max_throws {
+            let (frame, cups, left) = self.look_at_table(runner, &camera, told.as_deref())?;
+            // A rack it was not told about is numbered as first seen.
+            told.get_or_insert_with(|| cups.clone());
+            let Some(target) = game::choose_target(&cups, &left, self.knowledge.cup.rim_radius) else {
+                log.cleared = true;
+                break;
+            };
+            let mut belief = match self.pick_from(runner, &frame, cups.clone(), log) {
+                Err(crate::Error::NoBallDetected) if misses_in_a_row < 5 => {
+                    misses_in_a_row += 1;
+                    runner.wait(1.0)?;
+                    continue;
+                }
+                other => other?,
+            };
+            misses_in_a_row = 0;
+            let rim = cups[target];
+            let aimed = log.residual.aim_for(&rim);
+            belief.cups[target] = aimed;
+            self.throw_at(runner, target, &belief, log)?;
+            let t = log.release_time.unwrap_or(f64::NAN);
+            let r = self.knowledge.ball.radius();
+            let observed = game::watch_descent(runner, &camera, &log.planned_path, t, aimed.z, r)?;
+            if let Some(seen) = observed {
+                log.residual.learn(&aimed, seen);
+            }
+            log.throws.push(game::ThrowRecord {
+                target,
+                rim: rim.into(),
+                aimed: aimed.into(),
+                observed,
+                release_time: t,
+            });
+            // The ball settles, the cup (if hit) is taken away, the ball
+            // boy brings the ball back.
+            runner.wait(2.5)?;
+        }
+        Ok(())
     }
 
     fn throw_at(
@@ -206,10 +324,15 @@ fn planned_path(k: &Knowledge, plan: &ThrowPlan, belief: &Belief) -> Vec<Vector3
 impl<T: ThrowPlanner> Brain for Player<T> {
     fn run(&mut self, body: &mut dyn Body, goal: Goal) -> Result<BrainLog> {
         if let Goal::Throw { cup } = goal {
-            check_cup(cup, self.knowledge.rack.len())?;
+            check_cup(cup, self.knowledge.layout.cup_count())?;
         }
         let mut runner = Runner::new(body, self.knowledge.limits);
         let mut log = BrainLog::default();
+        if let Goal::Game { max_throws } = goal {
+            self.play_game(&mut runner, max_throws, &mut log)?;
+            log.tracking = runner.stats;
+            return Ok(log);
+        }
         let belief = self.calibrate_look_pick(&mut runner, &mut log)?;
         if let Goal::Throw { cup } = goal {
             self.throw_at(&mut runner, cup, &belief, &mut log)?;

@@ -32,6 +32,16 @@ pub fn locate_cups(frame: &CameraFrame, spec: &CupSpec, table_z: f64, cfg: &CupC
 /// neighbour's rim), up to `max_shift` (m) apart; a cup it does not see
 /// stays where it was told to be.
 pub fn believed_rack(told: &[Vector3<f64>], seen: &[DetectedCup], max_shift: f64) -> Vec<Vector3<f64>> {
+    rack_present(told, seen, max_shift).0
+}
+
+/// The told rack as seen ([`believed_rack`]), and for each cup whether a
+/// rim was paired with it (in a game, a cup not seen has been taken away).
+pub fn rack_present(
+    told: &[Vector3<f64>],
+    seen: &[DetectedCup],
+    max_shift: f64,
+) -> (Vec<Vector3<f64>>, Vec<bool>) {
     let n = told.len();
     let mut pairs: Vec<(f64, usize, usize)> = (0..n)
         .flat_map(|k| {
@@ -50,7 +60,16 @@ pub fn believed_rack(told: &[Vector3<f64>], seen: &[DetectedCup], max_shift: f64
             rack[k] = seen[i].rim_centre;
         }
     }
-    rack
+    (rack, cup_done)
+}
+
+/// A rack it was not told about, as it sees it: the rims found, numbered
+/// nearest the robot first (by x, then y), as the rules number a random
+/// rack's cups.
+pub fn rack_as_seen(seen: &[DetectedCup]) -> Vec<Vector3<f64>> {
+    let mut rims: Vec<Vector3<f64>> = seen.iter().map(|c| c.rim_centre).collect();
+    rims.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    rims
 }
 
 #[cfg(test)]

@@ -546,10 +546,15 @@ pub struct ModelPlanner {
 }
 
 impl ModelPlanner {
-    /// Loads the brain's own model for the rollouts.
+    /// Loads the brain's own model (on the seed's table) for the rollouts.
     pub fn new(ball: BallKind) -> Result<ModelPlanner> {
+        ModelPlanner::on(ball, crate::layout::Table::Seed)
+    }
+
+    /// Loads the brain's own model on `table` for the rollouts.
+    pub fn on(ball: BallKind, table: crate::layout::Table) -> Result<ModelPlanner> {
         Ok(ModelPlanner {
-            twin: Twin::load(ball)?,
+            twin: Twin::for_table(ball, table)?,
         })
     }
 }

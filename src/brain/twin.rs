@@ -47,8 +47,13 @@ pub struct TwinStart {
 impl Twin {
     /// Loads the brain's own model for `ball`.
     pub fn load(ball: BallKind) -> Result<Twin> {
+        Twin::for_table(ball, crate::layout::Table::Seed)
+    }
+
+    /// The twin on `table`.
+    pub fn for_table(ball: BallKind, table: crate::layout::Table) -> Result<Twin> {
         Ok(Twin {
-            scene: knowledge::load_model(ball)?,
+            scene: knowledge::load_model(ball, table)?,
             delay: VecDeque::new(),
         })
     }

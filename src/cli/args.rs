@@ -3,7 +3,8 @@
 //! every output can be written.
 
 use crate::harness::video::Recorder;
-use crate::plant::{self, BallKind, Scene};
+use crate::layout::{Layout, Rack, Table};
+use crate::plant::{BallKind, Scene};
 use crate::world::World;
 use crate::world::uncertainty::WorldSpec;
 use anyhow::Context;
@@ -22,9 +23,39 @@ pub struct BallArg {
 impl BallArg {
     /// The stock world for the ball, in `spec`, with its overhead camera.
     pub fn world(&self, spec: &WorldSpec) -> anyhow::Result<World> {
-        Ok(World::load(self.ball, spec.clone())?.with_camera()?)
+        self.world_on(Layout::default(), spec)
+    }
+
+    /// The world for the ball on `layout`, in `spec`, with its overhead camera.
+    pub fn world_on(&self, layout: Layout, spec: &WorldSpec) -> anyhow::Result<World> {
+        Ok(World::load_layout(self.ball, layout, spec.clone())?.with_camera()?)
     }
 }
+
+/// `--table` and `--rack`.
+#[derive(Debug, Clone, Copy, Args)]
+pub struct LayoutArg {
+    /// The table: `seed` (1.83 x 0.89 m, 80 mm cups) or `regulation`
+    /// (2.44 x 0.61 m, 16 oz cups).
+    #[arg(long, value_enum, default_value_t = Table::Seed)]
+    pub table: Table,
+    /// The rack: `six` (3-2-1), `ten` (4-3-2-1, rims touching) or `random`
+    /// (six cups at seeded spots on the far half).
+    #[arg(long, value_enum, default_value_t = Rack::Six)]
+    pub rack: Rack,
+}
+
+impl LayoutArg {
+    pub fn get(&self) -> Layout {
+        Layout::new(self.table, self.rack)
+    }
+}
+
+/// A command line that parsed but does not make sense (a cup the rack does
+/// not have): reported like clap's own errors, with exit status 2.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct Usage(pub String);
 
 /// `--json`, and printing a report as JSON or text.
 /// `--world nominal|realistic|FILE.toml`: the world's parameters, drawn per
@@ -158,15 +189,16 @@ pub fn parse_seed(s: &str) -> Result<u64, String> {
         .map_err(|_| format!("seed must be a non-negative integer, got {s}"))
 }
 
-/// A cup index, checked by the library's one check.
+/// A cup index (checked against the rack once the rack is known:
+/// [`check_target`]).
 pub fn parse_cup(s: &str) -> Result<usize, String> {
-    let cup = s.parse().map_err(|_| {
-        format!(
-            "cup must be a whole number from 0 to {}, got {s}",
-            plant::SEED_RACK_CUPS - 1
-        )
-    })?;
-    plant::check_cup(cup, plant::SEED_RACK_CUPS).map_err(|e| e.to_string())
+    s.parse()
+        .map_err(|_| format!("cup must be a whole number (0 = the apex), got {s}"))
+}
+
+/// A target cup checked by the library's one check against the rack.
+pub fn check_target(cup: usize, layout: Layout) -> anyhow::Result<usize> {
+    crate::plant::check_cup(cup, layout.cup_count()).map_err(|e| Usage(e.to_string()).into())
 }
 
 /// Simulated seconds: 0 < T <= 600.
@@ -234,11 +266,17 @@ mod tests {
         );
         assert_eq!(parse_cup("5"), Ok(5));
         assert!(
-            parse_cup("6")
+            parse_cup("-1")
                 .unwrap_err()
-                .contains("cup 6 does not exist: cups are 0..5")
+                .contains("whole number (0 = the apex), got -1")
         );
-        assert!(parse_cup("-1").unwrap_err().contains("from 0 to 5, got -1"));
+        let err = check_target(6, Layout::default()).unwrap_err();
+        assert!(
+            err.to_string().contains("cup 6 does not exist: cups are 0..5"),
+            "{err}"
+        );
+        assert!(err.downcast_ref::<Usage>().is_some());
+        assert_eq!(check_target(9, Layout::new(Table::Seed, Rack::Ten)).unwrap(), 9);
         assert_eq!(parse_seconds("2.5"), Ok(2.5));
         for bad in ["0", "-3", "nan", "601", "x"] {
             assert!(parse_seconds(bad).is_err(), "{bad}");

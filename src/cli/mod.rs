@@ -6,6 +6,7 @@
 //! output paths are in `args`. The work itself is the library's.
 
 mod args;
+mod game;
 mod model;
 mod pick;
 mod play;
@@ -46,6 +47,8 @@ enum Command {
     Pick(pick::PickArgs),
     /// One full episode: detect, pick, throw into a cup, score.
     Play(play::PlayArgs),
+    /// A whole game: find the cups, pick, throw, watch, learn, until the rack is cleared or the throws are spent.
+    Game(game::GameArgs),
     /// Many episodes in parallel, with a summary: hit rate overall and per cup.
     Sweep(sweep::SweepArgs),
     /// First-throw hit rates with 95 % Wilson intervals: the nominal world,
@@ -76,7 +79,11 @@ pub fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {}", one_line(&e));
-            ExitCode::FAILURE
+            if e.downcast_ref::<args::Usage>().is_some() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::FAILURE
+            }
         }
     }
 }
@@ -90,6 +97,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Detect(a) => vision::detect(a),
         Command::Pick(a) => pick::pick(a),
         Command::Play(a) => play::play(a),
+        Command::Game(a) => game::game(a),
         Command::Sweep(a) => sweep::sweep(a),
         Command::Summarize(a) => sweep::summarize(a),
         Command::Sensitivity(a) => sensitivity::sensitivity(a),

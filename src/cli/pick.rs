@@ -24,7 +24,7 @@ pub struct PickArgs {
 pub fn pick(a: PickArgs) -> anyhow::Result<()> {
     check_outputs(&[a.video.video.as_deref()], &[])?;
     let mut world = a.ball.world(&a.world.world)?;
-    let mut brain = brain::player(a.ball.ball, Planner::Model)?;
+    let mut brain = brain::player(a.ball.ball, Default::default(), Planner::Model)?;
     let recorder = a.video.recorder(world.truth(), None)?;
     let cfg = PickConfig::default();
     let report = pick::run_pick(&mut world, brain.as_mut(), a.seed.seed, &cfg, recorder)?;
@@ -43,7 +43,7 @@ pub struct PickEvalArgs {
 
 pub fn pick_eval(a: PickEvalArgs) -> anyhow::Result<()> {
     let mut world = a.ball.world(&WorldSpec::Nominal)?;
-    let mut brain = brain::player(a.ball.ball, Planner::Model)?;
+    let mut brain = brain::player(a.ball.ball, Default::default(), Planner::Model)?;
     let cfg = PickConfig::default();
     let summary = with_progress(a.seeds.seeds, |tick| {
         pick::pick_eval(&mut world, brain.as_mut(), a.seeds.range(), &cfg, tick)

@@ -1,6 +1,8 @@
 //! `play`: one full episode.
 
-use super::args::{BallArg, JsonArg, SeedArg, VideoArg, WorldArg, check_outputs, parse_cup};
+use super::args::{
+    BallArg, JsonArg, LayoutArg, SeedArg, VideoArg, WorldArg, check_outputs, check_target, parse_cup,
+};
 use crate::brain::{self, throw::Planner};
 use crate::harness::play;
 use crate::harness::plot;
@@ -11,11 +13,14 @@ use std::path::PathBuf;
 pub struct PlayArgs {
     #[command(flatten)]
     seed: SeedArg,
-    /// Target cup 0..5 (0 = apex; default: seed mod 6).
+    /// Target cup (0 = apex; 0..5 in a six-rack, 0..9 in a ten-rack;
+    /// default: seed mod the rack's count).
     #[arg(long, value_parser = parse_cup, allow_negative_numbers = true)]
     target: Option<usize>,
     #[command(flatten)]
     ball: BallArg,
+    #[command(flatten)]
+    layout: LayoutArg,
     #[command(flatten)]
     world: WorldArg,
     #[arg(long, value_enum, default_value_t = Planner::Model)]
@@ -42,14 +47,16 @@ pub fn play(a: PlayArgs) -> anyhow::Result<()> {
         a.plot.as_deref(),
         a.trajectory.as_deref(),
     ];
-    check_outputs(&files, &[a.frames.as_deref()])?;
-    let mut world = a.ball.world(&a.world.world)?;
-    let mut brain = brain::player(a.ball.ball, a.planner)?;
-    let recorder = a.video.recorder(world.truth(), a.frames.as_deref())?;
+    let layout = a.layout.get();
     let seed = a.seed.seed;
-    let target = a
-        .target
-        .unwrap_or_else(|| play::default_target(seed, world.truth().ids.cups.len()));
+    let target = match a.target {
+        Some(cup) => check_target(cup, layout)?,
+        None => play::default_target(seed, layout.cup_count()),
+    };
+    check_outputs(&files, &[a.frames.as_deref()])?;
+    let mut world = a.ball.world_on(layout, &a.world.world)?;
+    let mut brain = brain::player(a.ball.ball, layout, a.planner)?;
+    let recorder = a.video.recorder(world.truth(), a.frames.as_deref())?;
     let r = play::play(&mut world, brain.as_mut(), a.planner, seed, target, recorder)?;
     if let Some(path) = &a.trajectory {
         play::write_trajectory_csv(path, &r.trajectory)?;

@@ -1,6 +1,6 @@
 //! `sweep` and `summarize`: many episodes and their summary.
 
-use super::args::{BallArg, JsonArg, SeedBase, WorldArg, check_outputs};
+use super::args::{BallArg, JsonArg, LayoutArg, SeedBase, WorldArg, check_outputs};
 use crate::brain::throw::Planner;
 use crate::harness::sweep::{self, EpisodeLine, EpisodeWriter, Shard, Summary};
 use clap::Args;
@@ -17,6 +17,8 @@ pub struct SweepArgs {
     base: SeedBase,
     #[command(flatten)]
     ball: BallArg,
+    #[command(flatten)]
+    layout: LayoutArg,
     #[command(flatten)]
     world: WorldArg,
     #[arg(long, value_enum, default_value_t = Planner::Model)]
@@ -45,8 +47,14 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<()> {
         }
         bar.inc(1);
     };
-    let (ball, base, jobs) = (a.ball.ball, a.base.seed_base, a.jobs as usize);
-    let lines = sweep::run(ball, &a.world.world, a.planner, base, &indices, jobs, &on_done)?;
+    let setup = sweep::Setup {
+        ball: a.ball.ball,
+        layout: a.layout.get(),
+        world: a.world.world.clone(),
+        planner: a.planner,
+    };
+    let (base, jobs) = (a.base.seed_base, a.jobs as usize);
+    let lines = sweep::run(&setup, base, &indices, jobs, &on_done)?;
     bar.finish_and_clear();
     if let Some(f) = file {
         f.finish()?;

@@ -1,7 +1,7 @@
 //! `render`, `detect` and `detect-eval`: images of the scene and the detector.
 
 use super::args::{
-    BallArg, DetectSeeds, ImageSize, JsonArg, SeedArg, WorldArg, check_outputs, with_progress,
+    BallArg, DetectSeeds, ImageSize, JsonArg, LayoutArg, SeedArg, WorldArg, check_outputs, with_progress,
 };
 use crate::brain::vision::{self, DetectorConfig};
 use crate::harness::evaluation::{self, FrameDump};
@@ -19,6 +19,8 @@ struct Shot {
     seed: SeedArg,
     #[command(flatten)]
     ball: BallArg,
+    #[command(flatten)]
+    layout: LayoutArg,
     #[command(flatten)]
     size: ImageSize,
 }
@@ -40,7 +42,7 @@ pub struct RenderArgs {
 
 pub fn render(a: RenderArgs) -> anyhow::Result<()> {
     check_outputs(&[Some(&a.out), a.depth.as_deref()], &[])?;
-    let mut scene = Scene::load(a.shot.ball.ball)?;
+    let mut scene = Scene::load_layout(a.shot.ball.ball, a.shot.layout.get())?;
     placement::set_up(&mut scene, a.shot.seed.seed, &PlacementConfig::default())?;
     let cam = camera_by_name(scene.sim.model(), &a.camera)?;
     let mut renderer = Renderer::new(scene.sim.model())?;
@@ -81,7 +83,7 @@ pub struct DetectArgs {
 
 pub fn detect(a: DetectArgs) -> anyhow::Result<()> {
     check_outputs(&[a.annotate.as_deref()], &[])?;
-    let mut world = a.shot.ball.world(&a.world.world)?;
+    let mut world = a.shot.ball.world_on(a.shot.layout.get(), &a.world.world)?;
     let (seed, (w, h)) = (a.shot.seed.seed, a.shot.size.get());
     let cfg = DetectorConfig::default();
     let (report, frame, dets) = evaluation::detect_report(&mut world, seed, w, h, &cfg)?;

@@ -4,7 +4,7 @@
 //! alone, not the calibration), and the simulator's truth scores them.
 
 use crate::brain::perception::{CameraFrame, locate, locate_cups};
-use crate::brain::vision::{CupConfig, CupSpec, DetectedCup, Detections, DetectorConfig, PinholeCamera};
+use crate::brain::vision::{CupConfig, DetectedCup, Detections, DetectorConfig, PinholeCamera};
 use crate::error::{Error, Result};
 use crate::io::Body;
 use crate::plant::{BallKind, Scene};
@@ -333,7 +333,7 @@ pub struct CupsReport {
 pub const CUP_MATCH_RADIUS_M: f64 = 0.02;
 
 /// Places the balls for `seed` (they may be in view), looks, detects the
-/// cups with the nominal [`CupSpec`] on the table top, and scores the rim
+/// cups of the nominal size on the table top, and scores the rim
 /// centres against the cups' rim sites (ground truth, for evaluation only).
 pub fn cup_report(
     world: &mut World,
@@ -342,8 +342,9 @@ pub fn cup_report(
     height: u32,
     cfg: &CupConfig,
 ) -> Result<(CupsReport, CameraFrame, Vec<DetectedCup>)> {
+    let cup = world.truth().layout.table.cup();
     let (frame, found, detect_ms) = look(world, seed, width, height, |frame, table_z| {
-        locate_cups(frame, &CupSpec::NOMINAL, table_z, cfg)
+        locate_cups(frame, &cup, table_z, cfg)
     })?;
     let scene = world.truth();
     // Evaluation with ground truth.

@@ -4,6 +4,7 @@
 pub mod demo;
 pub mod drop_test;
 pub mod evaluation;
+pub mod game;
 pub mod images;
 pub mod info;
 pub mod pick;

@@ -260,6 +260,6 @@ fn release_of(flight: &[TrajectoryRow], log: &BrainLog) -> Release {
 /// Plays episode `seed` with a fresh stock [`Player`](crate::brain::Player)
 /// for `planner` (no video).
 pub fn episode(world: &mut World, planner: Planner, seed: u64, target: usize) -> Result<PlayReport> {
-    let mut brain = crate::brain::player(world.ball_kind(), planner)?;
+    let mut brain = crate::brain::player(world.ball_kind(), world.truth().layout, planner)?;
     play(world, brain.as_mut(), planner, seed, target, None)
 }

@@ -142,10 +142,13 @@ pub fn run(plan: &Plan, on_episode: &(dyn Fn() + Sync), on_row: &mut dyn FnMut(&
                     plan.episodes
                 };
                 let indices: Vec<usize> = (0..n).collect();
-                let spec = world.spec(&plan.config);
-                let lines = sweep::run(ball, &spec, planner, plan.seed_base, &indices, plan.jobs, &|_| {
-                    on_episode()
-                })?;
+                let setup = sweep::Setup {
+                    ball,
+                    layout: Default::default(),
+                    world: world.spec(&plan.config),
+                    planner,
+                };
+                let lines = sweep::run(&setup, plan.seed_base, &indices, plan.jobs, &|_| on_episode())?;
                 let row = Row::of(ball, planner, world, &lines);
                 on_row(&row);
                 rows.push(row);

@@ -4,6 +4,7 @@
 use crate::brain::throw::Planner;
 use crate::error::{Error, Result};
 use crate::harness::play::{self, PlayReport};
+use crate::layout::Layout;
 use crate::plant::{BallKind, SEED_RACK_CUPS};
 use crate::world::World;
 use crate::world::uncertainty::{WorldDraw, WorldSpec};
@@ -190,16 +191,31 @@ pub fn read_episode_lines(path: &Path) -> Result<Vec<EpisodeLine>> {
         .collect()
 }
 
-/// Runs the episodes `indices` on `jobs` threads; `on_done` sees each line.
+/// What every episode of a sweep plays with: the ball, the table and rack,
+/// the world's ranges and the planner.
+#[derive(Debug, Clone)]
+pub struct Setup {
+    pub ball: BallKind,
+    pub layout: Layout,
+    pub world: WorldSpec,
+    pub planner: Planner,
+}
+
+/// Runs the episodes `indices` of `setup` on `jobs` threads; `on_done` sees
+/// each line.
 pub fn run(
-    ball: BallKind,
-    world: &WorldSpec,
-    planner: Planner,
+    setup: &Setup,
     seed_base: u64,
     indices: &[usize],
     jobs: usize,
     on_done: &(dyn Fn(&EpisodeLine) + Sync),
 ) -> Result<Vec<EpisodeLine>> {
+    let Setup {
+        ball,
+        layout,
+        ref world,
+        planner,
+    } = *setup;
     let next = AtomicUsize::new(0);
     let lines = Mutex::new(Vec::with_capacity(indices.len()));
     let jobs = jobs.clamp(1, indices.len().max(1));
@@ -207,8 +223,8 @@ pub fn run(
         let handles: Vec<_> = (0..jobs)
             .map(|_| {
                 s.spawn(|| -> Result<()> {
-                    let mut world = World::load(ball, world.clone())?.with_camera()?;
-                    let mut brain = crate::brain::player(ball, planner)?;
+                    let mut world = World::load_layout(ball, layout, world.clone())?.with_camera()?;
+                    let mut brain = crate::brain::player(ball, world.truth().layout, planner)?;
                     loop {
                         let k = next.fetch_add(1, Ordering::Relaxed);
                         let Some(&index) = indices.get(k) else {

@@ -23,6 +23,7 @@ mod ids;
 mod model;
 mod render;
 mod simulation;
+mod vfs;
 #[allow(
     non_upper_case_globals,
     non_camel_case_types,
@@ -41,6 +42,7 @@ pub use ids::{ActuatorId, BodyId, CameraId, ElementId, EqualityId, GeomId, Joint
 pub use model::{Cone, EqualityKind, Integrator, JointKind, Model, Options};
 pub use render::{DepthImage, Renderer};
 pub use simulation::{ModelValues, Simulation, Warning, step_seconds_on_this_thread};
+pub use vfs::Vfs;
 
 use crate::error::{Error, Result};
 use std::ffi::{CStr, c_char, c_int};

@@ -337,7 +337,31 @@ impl Model {
         let mut err = ErrBuf::new();
         // SAFETY: `c_path` is a valid C string and `err` a writable buffer of
         // the length passed; the shim returns NULL on any failure.
-        let raw = unsafe { sys::bp_load_xml(c_path.as_ptr(), err.ptr(), err.len()) };
+        let raw = unsafe { sys::bp_load_xml(c_path.as_ptr(), std::ptr::null(), err.ptr(), err.len()) };
+        Model::loaded(raw, err, load_err)
+    }
+
+    /// Loads and compiles file `name` of `vfs`; its includes are looked up
+    /// in `vfs` too. The error carries MuJoCo's message and the name.
+    pub fn from_vfs(vfs: &super::Vfs, name: &str) -> Result<Model> {
+        init()?;
+        let load_err = |message: String| Error::Load {
+            path: name.into(),
+            message,
+        };
+        if !vfs.names().iter().any(|n| n == name) {
+            return Err(load_err("no such file in the virtual file system".into()));
+        }
+        let c_name = CString::new(name).map_err(|_| load_err("name contains a NUL byte".into()))?;
+        let mut err = ErrBuf::new();
+        // SAFETY: `c_name` is a valid C string, `vfs` a live VFS borrowed for
+        // the call and `err` a writable buffer of the length passed; the shim
+        // returns NULL on any failure.
+        let raw = unsafe { sys::bp_load_xml(c_name.as_ptr(), vfs.as_ptr(), err.ptr(), err.len()) };
+        Model::loaded(raw, err, load_err)
+    }
+
+    fn loaded(raw: *mut sys::mjModel, err: ErrBuf, load_err: impl Fn(String) -> Error) -> Result<Model> {
         super::flush_warnings("mj_loadXML");
         match NonNull::new(raw) {
             Some(raw) => Ok(Model { raw }),

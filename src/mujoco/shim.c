@@ -3,6 +3,7 @@
 
 #include <setjmp.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -95,9 +96,9 @@ int bp_take_warnings(char* buf, int len) {
     tls_error[0] = '\0';                                               \
   }
 
-mjModel* bp_load_xml(const char* path, char* err, int errlen) {
+mjModel* bp_load_xml(const char* path, const mjVFS* vfs, char* err, int errlen) {
   mjModel* volatile model = NULL;
-  GUARDED(model = mj_loadXML(path, NULL, err, errlen));
+  GUARDED(model = mj_loadXML(path, vfs, err, errlen));
   if (failed) {
     if (err && errlen > 0) {
       snprintf(err, (size_t)errlen, "%s", tls_error);
@@ -180,4 +181,31 @@ int bp_render_offscreen(const mjModel* m, mjData* d, const mjvOption* opt, mjvCa
     mjr_readPixels(rgb, depth, viewport, con)
   );
   return failed;
+}
+
+mjVFS* bp_vfs_new(void) {
+  mjVFS* vfs = (mjVFS*)malloc(sizeof(mjVFS));
+  if (vfs) {
+    mj_defaultVFS(vfs);
+  }
+  return vfs;
+}
+
+void bp_vfs_free(mjVFS* vfs) {
+  if (vfs) {
+    mj_deleteVFS(vfs);
+    free(vfs);
+  }
+}
+
+int bp_vfs_add(mjVFS* vfs, const char* name, const void* data, int size) {
+  int code = mj_makeEmptyFileVFS(vfs, name, size);
+  if (code != 0) {
+    return code;
+  }
+  int i = mj_findFileVFS(vfs, name);
+  if (size > 0) {
+    memcpy(vfs->filedata[i], data, (size_t)size);
+  }
+  return 0;
 }

@@ -22,7 +22,15 @@ void bp_take_error(char* buf, int len);
 // thread into `buf` (newline separated) and clears them; returns their count.
 int bp_take_warnings(char* buf, int len);
 
-mjModel* bp_load_xml(const char* path, char* err, int errlen);
+// `vfs` may be NULL (load from disk); with a VFS, `path` and every include
+// are looked up in it first.
+mjModel* bp_load_xml(const char* path, const mjVFS* vfs, char* err, int errlen);
+// A VFS on the heap (it holds 2 MB of names: too big for a thread's stack),
+// initialised empty, or NULL if out of memory; freed with its files.
+mjVFS* bp_vfs_new(void);
+void bp_vfs_free(mjVFS* vfs);
+// Adds a copy of `size` bytes as file `name`: 0 ok, 1 full, 2 repeated name.
+int bp_vfs_add(mjVFS* vfs, const char* name, const void* data, int size);
 int bp_make_data(const mjModel* m, mjData** out);
 int bp_copy_model(const mjModel* src, mjModel** out);
 int bp_copy_data(mjData* dest, const mjModel* m, const mjData* src);

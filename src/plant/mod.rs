@@ -1,6 +1,7 @@
 //! The beer-pong scene: which MJCF file to load and the named elements the
 //! rest of the program uses (joints, actuators, sites, balls, cups, cameras).
 
+pub mod equipment;
 pub mod gripper;
 
 use crate::error::{Error, Result};
@@ -163,6 +164,8 @@ pub struct Scene {
     pub drawn: Option<crate::world::uncertainty::WorldDraw>,
     /// The stock values the draws start from.
     pub nominal: crate::world::uncertainty::Nominal,
+    /// The table and rack the scene was assembled for.
+    pub layout: crate::layout::Layout,
 }
 
 /// Collision masks of a free ball and of a held one (see `mjcf/common.xml`).
@@ -175,9 +178,24 @@ impl Scene {
         Scene::from_path(ball_kind.scene_path(), ball_kind)
     }
 
+    /// Loads the world's scene for a ball and a layout, assembled from the
+    /// files of the MJCF directory.
+    pub fn load_layout(ball_kind: BallKind, layout: crate::layout::Layout) -> Result<Scene> {
+        let side = equipment::Side::World;
+        let (vfs, root) = equipment::scene_tree(&mjcf_dir(), ball_kind, layout, side)?;
+        let mut scene = Scene::from_model(crate::mujoco::Model::from_vfs(&vfs, &root)?, ball_kind)?;
+        scene.layout = layout;
+        Ok(scene)
+    }
+
     /// Loads a scene file that follows the stock scene's naming.
     pub fn from_path(path: impl AsRef<Path>, ball_kind: BallKind) -> Result<Scene> {
-        let sim = Simulation::from_xml(path)?;
+        Scene::from_model(crate::mujoco::Model::from_xml(path)?, ball_kind)
+    }
+
+    /// A scene of a loaded model that follows the stock scene's naming.
+    pub fn from_model(model: crate::mujoco::Model, ball_kind: BallKind) -> Result<Scene> {
+        let sim = Simulation::new(model)?;
         let ids = SceneIds::lookup(sim.model())?;
         let nominal = crate::world::uncertainty::Nominal::of(sim.model(), &ids);
         Ok(Scene {
@@ -188,6 +206,7 @@ impl Scene {
             world: Default::default(),
             drawn: None,
             nominal,
+            layout: Default::default(),
         })
     }
 

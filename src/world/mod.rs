@@ -11,6 +11,7 @@
 //! }
 //! ```
 
+mod ball_boy;
 pub mod placement;
 pub mod scoring;
 pub mod sensor_noise;
@@ -79,7 +80,8 @@ fn noisy(scene: &Scene, encoder: &EncoderNoise, rng: &mut ChaCha8Rng) -> Observa
     }
 }
 
-/// Longest episode a brain may run (simulated s) before it is stopped.
+/// Longest episode a brain may run (simulated s) before it is stopped
+/// (a game sets its own, [`World::set_time_limit`]).
 pub const EPISODE_LIMIT_S: f64 = 120.0;
 
 /// The true world: its simulation, its overhead camera, its draws.
@@ -87,6 +89,7 @@ pub struct World {
     scene: Scene,
     camera: Option<Renderer>,
     sensors: Sensors,
+    time_limit_s: f64,
 }
 
 impl std::fmt::Debug for World {
@@ -101,7 +104,12 @@ impl std::fmt::Debug for World {
 impl World {
     /// The stock world for a ball, without a camera.
     pub fn load(ball: BallKind, spec: WorldSpec) -> Result<World> {
-        let mut scene = Scene::load(ball)?;
+        World::load_layout(ball, crate::layout::Layout::default(), spec)
+    }
+
+    /// The world for `ball` on `layout` (table and rack) in `spec`.
+    pub fn load_layout(ball: BallKind, layout: crate::layout::Layout, spec: WorldSpec) -> Result<World> {
+        let mut scene = Scene::load_layout(ball, layout)?;
         scene.world = spec;
         Ok(World::new(scene))
     }
@@ -113,7 +121,14 @@ impl World {
             scene,
             camera: None,
             sensors,
+            time_limit_s: EPISODE_LIMIT_S,
         }
+    }
+
+    /// The simulated time after which a brain is stopped
+    /// ([`Error::TimeLimit`]).
+    pub fn set_time_limit(&mut self, seconds: f64) {
+        self.time_limit_s = seconds;
     }
 
     /// Gives the world its overhead camera (needs OpenGL).
@@ -165,9 +180,9 @@ impl Body for World {
     }
 
     fn send(&mut self, command: &Command) -> Result<()> {
-        if self.scene.sim.time() > EPISODE_LIMIT_S {
+        if self.scene.sim.time() > self.time_limit_s {
             return Err(Error::TimeLimit {
-                limit_s: EPISODE_LIMIT_S,
+                limit_s: self.time_limit_s,
             });
         }
         // The UR controller rejects a set-point beyond a limit when it

@@ -6,6 +6,7 @@
 //! on every machine.
 
 use crate::error::{Error, Result};
+use crate::layout::{Layout, Rack};
 use crate::plant::{BallKind, NUM_BALLS, Scene};
 use crate::world::uncertainty::{self, WorldSpec};
 use nalgebra::Vector3;
@@ -22,6 +23,8 @@ pub struct PlacementConfig {
     pub max_bearing: f64,
     /// Free gap between the balls' surfaces (m).
     pub min_gap: f64,
+    /// Largest |y| of a ball's centre (m): on the table, clear of its edge.
+    pub max_abs_y: f64,
 }
 
 impl Default for PlacementConfig {
@@ -31,6 +34,7 @@ impl Default for PlacementConfig {
             max_radius: 0.38,
             max_bearing: 65f64.to_radians(),
             min_gap: 0.04,
+            max_abs_y: f64::INFINITY,
         }
     }
 }
@@ -59,7 +63,8 @@ pub fn ball_positions(seed: u64, ball: BallKind, cfg: &PlacementConfig) -> Resul
             let rho = (cfg.min_radius.powi(2) + u * (cfg.max_radius.powi(2) - cfg.min_radius.powi(2))).sqrt();
             let phi: f64 = rng.random_range(-cfg.max_bearing..cfg.max_bearing);
             let p = Vector3::new(rho * phi.cos(), rho * phi.sin(), r);
-            if out[..i].iter().all(|q| (p - q).norm() >= 2.0 * r + cfg.min_gap) {
+            let apart = out[..i].iter().all(|q| (p - q).norm() >= 2.0 * r + cfg.min_gap);
+            if apart && p.y.abs() <= cfg.max_abs_y {
                 break p;
             }
         };
@@ -105,9 +110,61 @@ pub fn set_up(scene: &mut Scene, seed: u64, cfg: &PlacementConfig) -> Result<[Ve
         let adr = scene.sim.model().joint_qpos_adr(*j);
         scene.sim.qpos_mut()[adr] = q;
     }
-    let positions = ball_positions(seed, scene.ball_kind, cfg)?;
+    place_rack(scene, seed)?;
+    let cfg = PlacementConfig {
+        max_abs_y: cfg.max_abs_y.min(0.5 * scene.layout.table.spec().width - 0.03),
+        ..*cfg
+    };
+    let positions = ball_positions(seed, scene.ball_kind, &cfg)?;
     for (i, p) in positions.iter().enumerate() {
         scene.place_ball(i, *p)?;
     }
     Ok(positions)
+}
+
+/// Stream of the episode's random generator that draws a random rack.
+const RACK_STREAM: u64 = 11;
+
+/// Puts the cups where the episode has them: at their spots (a random
+/// rack: at seeded random spots), each moved by its drawn jitter.
+fn place_rack(scene: &mut Scene, seed: u64) -> Result<()> {
+    let layout = scene.layout;
+    let spots = layout.spots();
+    let mut offsets: Vec<[f64; 2]> = match layout.rack {
+        Rack::Random => random_rack(seed, layout)?
+            .iter()
+            .zip(&spots)
+            .map(|(p, s)| [p[0] - s[0], p[1] - s[1]])
+            .collect(),
+        _ => vec![[0.0; 2]; spots.len()],
+    };
+    if let Some(draw) = &scene.drawn {
+        for (o, j) in offsets.iter_mut().zip(&draw.cup_offsets_m) {
+            (o[0], o[1]) = (o[0] + j[0], o[1] + j[1]);
+        }
+    }
+    uncertainty::move_cups(scene, &offsets)
+}
+
+/// A random rack's cups for `seed`: uniform over the far half of the table
+/// (`Layout::random_area`), apart from each other, numbered nearest the
+/// robot first (by x, then y), as a player would count them.
+pub fn random_rack(seed: u64, layout: Layout) -> Result<Vec<[f64; 2]>> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(RACK_STREAM);
+    let (x, y_max, gap) = layout.random_area();
+    let mut cups: Vec<[f64; 2]> = Vec::new();
+    let mut tries = 0;
+    while cups.len() < layout.cup_count() {
+        tries += 1;
+        if tries > 100_000 {
+            return Err(Error::PlacementFailed { tries: tries - 1 });
+        }
+        let p = [rng.random_range(x[0]..x[1]), rng.random_range(-y_max..y_max)];
+        if cups.iter().all(|q| (p[0] - q[0]).hypot(p[1] - q[1]) >= gap) {
+            cups.push(p);
+        }
+    }
+    cups.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    Ok(cups)
 }

@@ -4,17 +4,19 @@
 use crate::plant::Scene;
 use nalgebra::Vector3;
 
-/// Inner radius of a cup's wall at the rim (0.04 m outer, 3 mm wall).
-pub const CUP_INNER_RADIUS: f64 = 0.037;
-
-/// The cup whose volume (below the rim, within the wall) contains `p`.
+/// The cup whose volume (below the rim, within the wall) contains `p`: the
+/// inner radius of the wall at `p`'s height (the wall leans out from the
+/// base to the rim).
 pub fn cup_containing(scene: &Scene, p: &Vector3<f64>) -> Option<usize> {
+    let c = scene.layout.table.cup();
     (0..scene.ids.cups.len()).find(|&k| {
         let cup = &scene.ids.cups[k];
         let base = scene.sim.site_pose(cup.base).translation.vector;
         let rim = scene.sim.site_pose(cup.rim).translation.vector;
         let radial = ((p.x - base.x).powi(2) + (p.y - base.y).powi(2)).sqrt();
-        radial < CUP_INNER_RADIUS && p.z > base.z && p.z < rim.z
+        let s = ((p.z - base.z) / (rim.z - base.z)).clamp(0.0, 1.0);
+        let inner = c.base_radius + s * (c.rim_radius - c.base_radius) - c.wall;
+        radial < inner && p.z > base.z && p.z < rim.z
     })
 }
 

@@ -502,6 +502,7 @@ pub fn apply(scene: &mut Scene, draw: &WorldDraw) -> Result<()> {
     let mut opt = scene.sim.options();
     opt.density = n.density * draw.air_density_scale;
     scene.sim.set_options(&opt)?;
+    move_cups(scene, &draw.cup_offsets_m)?;
     let mut values = scene.sim.model_values();
     for &(body, geom, mass, inertia, r0, _) in &n.balls {
         // Same shape (shell or solid): I scales with m r².
@@ -509,14 +510,6 @@ pub fn apply(scene: &mut Scene, draw: &WorldDraw) -> Result<()> {
         values.set_body_inertial(body, draw.ball_mass_kg, inertia.map(|i| i * scale))?;
         values.set_sphere_radius(geom, radius)?;
         values.set_blunt_drag(geom, draw.drag_coefficient / 2.0)?;
-    }
-    for &(k, g, p) in &n.cup_geoms {
-        let d = draw.cup_offsets_m[k];
-        values.set_geom_offset(g, [p[0] + d[0], p[1] + d[1], p[2]])?;
-    }
-    for &(k, s, p) in &n.cup_sites {
-        let d = draw.cup_offsets_m[k];
-        values.set_site_offset(s, [p[0] + d[0], p[1] + d[1], p[2]])?;
     }
     for (i, &(a, kv)) in n.servos.iter().enumerate() {
         values.set_velocity_gain(a, kv * draw.servo_gain_scale[i])?;
@@ -531,6 +524,44 @@ pub fn apply(scene: &mut Scene, draw: &WorldDraw) -> Result<()> {
     values.set_camera_mount(camera, pos, quat)?;
     scene.gripper.release_jitter = draw.release_jitter_s;
     scene.sim.set_constants()
+}
+
+/// Moves every cup (its walls, bottom, liquid and sites) by `offsets[k]`
+/// (x, y) from its place in the model; a cup without an offset goes back.
+pub fn move_cups(scene: &mut Scene, offsets: &[[f64; 2]]) -> Result<()> {
+    let n = scene.nominal.clone();
+    let mut values = scene.sim.model_values();
+    let shift = |k: usize| offsets.get(k).copied().unwrap_or([0.0; 2]);
+    for &(k, g, p) in &n.cup_geoms {
+        let d = shift(k);
+        values.set_geom_offset(g, [p[0] + d[0], p[1] + d[1], p[2]])?;
+    }
+    for &(k, s, p) in &n.cup_sites {
+        let d = shift(k);
+        values.set_site_offset(s, [p[0] + d[0], p[1] + d[1], p[2]])?;
+    }
+    Ok(())
+}
+
+/// Moves cup `k` (every geom and site of it) `dz` (m) down from where it
+/// stands.
+pub fn lower_cup(scene: &mut Scene, k: usize, dz: f64) -> Result<()> {
+    let n = scene.nominal.clone();
+    for &(_, g, _) in n.cup_geoms.iter().filter(|g| g.0 == k) {
+        let p = scene.sim.model().geom_offset(g);
+        scene
+            .sim
+            .model_values()
+            .set_geom_offset(g, [p[0], p[1], p[2] + dz])?;
+    }
+    for &(_, s, _) in n.cup_sites.iter().filter(|s| s.0 == k) {
+        let p = scene.sim.model().site_offset(s);
+        scene
+            .sim
+            .model_values()
+            .set_site_offset(s, [p[0], p[1], p[2] + dz])?;
+    }
+    Ok(())
 }
 
 /// The draw of the stock values: every factor in [`apply`] exactly 1, no

@@ -34,34 +34,8 @@ use std::f64::consts::{PI, TAU};
 
 type V2 = Vector2<f64>;
 
-/// A cup's nominal dimensions: what the robot knows about the cups before
-/// it looks (the rules fix the cup), never read from the simulator.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct CupSpec {
-    /// Outer radius of the rim (m).
-    pub rim_radius: f64,
-    /// Height of the rim above the table (m).
-    pub height: f64,
-    /// Outer radius of the cup where it stands on the table (m).
-    pub base_radius: f64,
-}
-
-impl CupSpec {
-    /// The cups of `mjcf/cups.xml`: straight walls 3 mm thick whose outer
-    /// faces lie 0.040 m from the axis (a 20-sided prism; its corners reach
-    /// 0.0405 m), rims 0.110 m above the table.
-    pub const NOMINAL: CupSpec = CupSpec {
-        rim_radius: 0.040,
-        height: 0.110,
-        base_radius: 0.040,
-    };
-}
-
-impl Default for CupSpec {
-    fn default() -> Self {
-        CupSpec::NOMINAL
-    }
-}
+/// The cups' nominal dimensions, as the rules give them (`layout`).
+pub use crate::layout::CupSpec;
 
 /// Every threshold of the cup detector. Lengths in pixels are measured at
 /// each component's place in the image; "rim lengths" are multiples of the
@@ -718,7 +692,7 @@ mod tests {
             position: Vector3::new(0.8, 0.02, 2.0),
             rotation: nalgebra::Rotation3::from_euler_angles(0.04, -0.03, 0.02).into_inner(),
         };
-        let spec = CupSpec::NOMINAL;
+        let spec = crate::layout::Table::Seed.cup();
         let outline = Outline::new(&camera, &spec, 0.0).unwrap();
         let truth: Vec<V2> = [
             // A rack, a lone cup, one right under the camera.

@@ -1,0 +1,217 @@
+//! A whole game, as the robot plays it: look at the table, pick a ball,
+//! choose a target, throw, watch where the ball went, learn from it, and go
+//! again until no cup is left or the throws are spent. Everything here
+//! comes from the camera and the robot's own model.
+
+use crate::brain::perception::CameraFrame;
+use crate::brain::runner::Runner;
+use crate::brain::vision::{DetectorConfig, PinholeCamera, detect_balls};
+use crate::error::Result;
+use nalgebra::Vector3;
+use serde::Serialize;
+
+/// One throw of a game, as the robot saw it.
+#[derive(Debug, Clone, Serialize)]
+pub struct ThrowRecord {
+    /// The cup it aimed at (the rack's numbering).
+    pub target: usize,
+    /// The rim centre it believed the cup had.
+    pub rim: [f64; 3],
+    /// The point it aimed the throw at (the rim moved by what it learned).
+    pub aimed: [f64; 3],
+    /// Where its camera saw the ball pass the rim's height, if it did.
+    pub observed: Option<[f64; 2]>,
+    /// Its clock at the planned release (s).
+    pub release_time: f64,
+}
+
+/// Target choice: of the cups left, the one with the most neighbours left
+/// within one and a half rim diameters (a near miss then lands in a
+/// neighbour rather than on the table), and of those the nearest the robot
+/// (a shorter throw scatters less). `None` once no cup is left.
+pub fn choose_target(cups: &[Vector3<f64>], left: &[bool], rim_radius: f64) -> Option<usize> {
+    let reach = 3.0 * rim_radius;
+    let neighbours = |k: usize| {
+        (0..cups.len())
+            .filter(|&j| j != k && left[j] && (cups[j] - cups[k]).xy().norm() <= reach)
+            .count()
+    };
+    (0..cups.len()).filter(|&k| left[k]).max_by(|&a, &b| {
+        neighbours(a)
+            .cmp(&neighbours(b))
+            .then(cups[b].xy().norm().total_cmp(&cups[a].xy().norm()))
+    })
+}
+
+/// What the robot learned from its throws: the mean error of where the
+/// ball passed the rim's height against where it aimed, along the throw
+/// and across it, each per metre of throw (drag the robot does not know
+/// lengthens or shortens every throw in proportion to its range), as
+/// TossingBot's residual on its physics model.
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct Residual {
+    /// Mean error along the throw and across it (to the left), per metre.
+    pub along: f64,
+    pub across: f64,
+    /// Throws it has seen.
+    pub seen: usize,
+}
+
+/// Unit vectors along a throw from the base towards `p` and to its left.
+fn throw_frame(p: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>, f64) {
+    let d = p.xy().norm().max(1e-6);
+    let along = Vector3::new(p.x / d, p.y / d, 0.0);
+    (along, Vector3::new(-along.y, along.x, 0.0), d)
+}
+
+impl Residual {
+    /// Adds a throw aimed at `aimed` that passed the rim's height at `seen`.
+    pub fn learn(&mut self, aimed: &Vector3<f64>, seen: [f64; 2]) {
+        let (u, n, d) = throw_frame(aimed);
+        let e = Vector3::new(seen[0] - aimed.x, seen[1] - aimed.y, 0.0);
+        let k = self.seen as f64;
+        self.along = (self.along * k + e.dot(&u) / d) / (k + 1.0);
+        self.across = (self.across * k + e.dot(&n) / d) / (k + 1.0);
+        self.seen += 1;
+    }
+
+    /// Where to aim so that a throw at `rim` lands on it, given the errors
+    /// seen so far.
+    pub fn aim_for(&self, rim: &Vector3<f64>) -> Vector3<f64> {
+        let (u, n, d) = throw_frame(rim);
+        rim - (u * self.along + n * self.across) * d
+    }
+}
+
+/// Watches the ball come down with the overhead camera: frames from
+/// shortly ahead of the planned pass through the rim's height (`path`, the
+/// planned flight from the release at `release_time`, 1 ms a point) until
+/// shortly after, each with the ball's blob nearest where the plan puts it.
+/// The flight seen is fitted as the planned one moved by a horizontal
+/// offset and late or early by a time shift (the release's own jitter):
+/// for each shift of −15..15 ms (the plan's 1 ms points), every sighting is placed at the height
+/// the shifted plan gives it and the offsets averaged; the shift whose
+/// offsets agree best wins. Returns the planned crossing moved by that
+/// offset, or `None` if the camera found the ball in fewer than 3 frames.
+pub fn watch_descent(
+    runner: &mut Runner,
+    camera: &PinholeCamera,
+    path: &[Vector3<f64>],
+    release_time: f64,
+    rim_z: f64,
+    radius: f64,
+) -> Result<Option<[f64; 2]>> {
+    let Some(cross) = path.windows(2).position(|w| w[0].z >= rim_z && w[1].z < rim_z) else {
+        return Ok(None);
+    };
+    let (step, frames, before) = (0.004, 10usize, 0.03);
+    let start = release_time + cross as f64 * 1e-3 - before;
+    let now = runner.sense().time;
+    if start > now {
+        runner.wait(start - now)?;
+    }
+    let mut sightings = Vec::new();
+    for _ in 0..frames {
+        let t = runner.sense().time;
+        let i = ((t - release_time) / 1e-3).round().max(0.0) as usize;
+        if let Some(planned) = path.get(i)
+            && let Some(centroid) = sight(runner, camera, planned, radius)?
+        {
+            sightings.push((i as i64, centroid));
+        }
+        runner.wait(step)?;
+    }
+    if sightings.len() < 3 {
+        return Ok(None);
+    }
+    let fit = |shift: i64| -> Option<(f64, nalgebra::Vector2<f64>)> {
+        let offsets: Vec<_> = sightings
+            .iter()
+            .map(|&(i, c)| {
+                let p = path.get(usize::try_from(i + shift).ok()?)?;
+                let seen = camera.locate_sphere(c, radius, p.z).ok()?;
+                Some(seen.xy() - p.xy())
+            })
+            .collect::<Option<_>>()?;
+        let mean = offsets.iter().sum::<nalgebra::Vector2<f64>>() / offsets.len() as f64;
+        Some((offsets.iter().map(|o| (o - mean).norm_squared()).sum(), mean))
+    };
+    let best = (-15..=15).filter_map(fit).min_by(|a, b| a.0.total_cmp(&b.0));
+    Ok(best.map(|(_, offset)| {
+        let c = path[cross].xy() + offset;
+        [c.x, c.y]
+    }))
+}
+
+/// The ball's silhouette centroid in one frame: the yellow blob nearest
+/// where the camera would see the planned position, within 40 px.
+fn sight(
+    runner: &mut Runner,
+    camera: &PinholeCamera,
+    planned: &Vector3<f64>,
+    radius: f64,
+) -> Result<Option<[f64; 2]>> {
+    let Some(expected) = camera.sphere_centroid(planned, radius) else {
+        return Ok(None);
+    };
+    let frame = CameraFrame {
+        image: runner.capture(camera.width, camera.height)?,
+        camera: camera.clone(),
+        render_ms: 0.0,
+    };
+    // The table-top detector sets a flying ball aside (wrong size for the
+    // table); every yellow blob is looked at.
+    let dets = detect_balls(&frame.image, camera, radius, 0.0, &DetectorConfig::default());
+    let distance = |c: [f64; 2]| (c[0] - expected[0]).hypot(c[1] - expected[1]);
+    let nearest = dets
+        .balls
+        .iter()
+        .map(|d| d.blob.centroid)
+        .chain(dets.rejected.iter().map(|(b, _)| b.centroid))
+        .filter(|c| distance(*c) < 40.0)
+        .min_by(|a, b| distance(*a).total_cmp(&distance(*b)));
+    Ok(nearest)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_target_is_the_cup_with_the_most_neighbours_then_the_nearest() {
+        let v = |x: f64, y: f64| Vector3::new(x, y, 0.11);
+        // A 3-2-1 rack: the middle row's cups and the back row's middle
+        // have four neighbours each; the middle row is nearer.
+        let cups = [
+            v(1.5, 0.0),
+            v(1.57, -0.04),
+            v(1.57, 0.04),
+            v(1.64, -0.08),
+            v(1.64, 0.0),
+            v(1.64, 0.08),
+        ];
+        let t = choose_target(&cups, &[true; 6], 0.04).unwrap();
+        assert!(t == 1 || t == 2, "{t}");
+        // The apex, one middle cup and a lone back corner left: the apex
+        // and the middle cup have a neighbour each, the corner none.
+        let left = [true, true, false, false, false, true];
+        let t = choose_target(&cups, &left, 0.04).unwrap();
+        assert_eq!(
+            t, 0,
+            "the apex and cup 1 have one neighbour each; the apex is nearer"
+        );
+        assert_eq!(choose_target(&cups, &[false; 6], 0.04), None);
+    }
+
+    #[test]
+    fn the_residual_moves_the_aim_against_the_error_in_proportion_to_range() {
+        let mut r = Residual::default();
+        // Two throws at 1.5 m landing 3 cm long.
+        r.learn(&Vector3::new(1.5, 0.0, 0.11), [1.53, 0.0]);
+        r.learn(&Vector3::new(1.5, 0.0, 0.11), [1.53, 0.0]);
+        assert!((r.along - 0.02).abs() < 1e-12 && r.across.abs() < 1e-12);
+        // At 1.6 m it aims 3.2 cm short.
+        let aim = r.aim_for(&Vector3::new(1.6, 0.0, 0.11));
+        assert!((aim.x - 1.568).abs() < 1e-12 && aim.y.abs() < 1e-12, "{aim}");
+    }
+}

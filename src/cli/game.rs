@@ -1,0 +1,44 @@
+//! `game`: a whole game, until the rack is cleared or the throws are spent.
+
+use super::args::{BallArg, JsonArg, LayoutArg, SeedArg, VideoArg, WorldArg, check_outputs};
+use crate::brain::{self, throw::Planner};
+use crate::harness::game;
+use clap::Args;
+
+#[derive(Debug, Args)]
+pub struct GameArgs {
+    #[command(flatten)]
+    seed: SeedArg,
+    #[command(flatten)]
+    ball: BallArg,
+    #[command(flatten)]
+    layout: LayoutArg,
+    #[command(flatten)]
+    world: WorldArg,
+    #[arg(long, value_enum, default_value_t = Planner::Model)]
+    planner: Planner,
+    /// Most throws before the game ends with cups left.
+    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u64).range(1..=200))]
+    max_throws: u64,
+    #[command(flatten)]
+    video: VideoArg,
+    #[command(flatten)]
+    output: JsonArg,
+}
+
+pub fn game(a: GameArgs) -> anyhow::Result<()> {
+    check_outputs(&[a.video.video.as_deref()], &[])?;
+    let layout = a.layout.get();
+    let mut world = a.ball.world_on(layout, &a.world.world)?;
+    let mut brain = brain::player(a.ball.ball, layout, a.planner)?;
+    let recorder = a.video.recorder(world.truth(), None)?;
+    let r = game::game(
+        &mut world,
+        brain.as_mut(),
+        a.planner,
+        a.seed.seed,
+        a.max_throws as usize,
+        recorder,
+    )?;
+    a.output.print(&r, || r.to_text())
+}

@@ -1,0 +1,298 @@
+//! `beerpong game`: a whole game in one world. The brain plays through a
+//! [`Referee`], the world's side of the table between throws: it follows
+//! each released ball (ground truth) until it settles, has a hit cup taken
+//! away, and has the ball boy put the ball back on the robot's side.
+
+use crate::brain::game::ThrowRecord;
+use crate::brain::throw::Planner;
+use crate::brain::{Brain, Goal};
+use crate::error::Result;
+use crate::harness::video::Recorder;
+use crate::io::{Body, Command, Observation};
+use crate::layout::Layout;
+use crate::plant::BallKind;
+use crate::world::World;
+use crate::world::scoring;
+use image::RgbImage;
+use nalgebra::Vector3;
+use serde::Serialize;
+use std::time::Instant;
+
+/// A ball settles once it has moved slower than this for `SETTLE_S`.
+const SETTLE_SPEED: f64 = 0.02;
+const SETTLE_S: f64 = 0.3;
+/// A ball still moving this long after its release is returned anyway.
+const GIVE_UP_S: f64 = 4.0;
+
+/// What became of one released ball (ground truth).
+#[derive(Debug, Clone, Serialize)]
+pub struct Outcome {
+    /// Simulated time of the release.
+    pub t: f64,
+    /// The cup it came to rest in.
+    pub landed_cup: Option<usize>,
+    /// Where it first came down through a cup rim's height (x, y).
+    pub crossing: Option<[f64; 2]>,
+    /// Every cup's rim centre at the release (taken cups included).
+    #[serde(skip)]
+    rims: Vec<Vector3<f64>>,
+}
+
+/// The world's side of the table during a game.
+pub struct Referee<'w> {
+    world: &'w mut World,
+    recorder: Option<Recorder>,
+    seed: u64,
+    held: Option<usize>,
+    /// The ball in the air or rolling, its release time, its last position
+    /// and how long it has been still.
+    loose: Option<(usize, f64, Vector3<f64>, f64)>,
+    outcomes: Vec<Outcome>,
+}
+
+impl<'w> Referee<'w> {
+    pub fn new(world: &'w mut World, seed: u64, recorder: Option<Recorder>) -> Referee<'w> {
+        let held = world.held_ball();
+        Referee {
+            world,
+            recorder,
+            seed,
+            held,
+            loose: None,
+            outcomes: Vec::new(),
+        }
+    }
+
+    fn after_step(&mut self) -> Result<()> {
+        let held = self.world.held_ball();
+        if let (Some(ball), None) = (self.held, held) {
+            let t = self.world.truth().sim.time();
+            let rims = self.rims();
+            let p = self.world.truth().true_ball_position(ball);
+            self.loose = Some((ball, t, p, 0.0));
+            self.outcomes.push(Outcome {
+                t,
+                landed_cup: None,
+                crossing: None,
+                rims,
+            });
+        }
+        self.held = held;
+        if let Some(loose) = self.loose {
+            self.follow(loose)?;
+        }
+        if let Some(r) = &mut self.recorder {
+            r.capture(self.world.truth())?;
+        }
+        Ok(())
+    }
+
+    fn rims(&self) -> Vec<Vector3<f64>> {
+        let s = self.world.truth();
+        s.ids
+            .cups
+            .iter()
+            .map(|c| s.sim.site_pose(c.rim).translation.vector)
+            .collect()
+    }
+
+    /// One step of a loose ball: the crossing of the rims' height, and once
+    /// it settles (or falls off, or takes too long), the cup and the return.
+    fn follow(&mut self, (ball, t0, before, still): (usize, f64, Vector3<f64>, f64)) -> Result<()> {
+        let scene = self.world.truth();
+        let (p, t, dt) = (
+            scene.true_ball_position(ball),
+            scene.sim.time(),
+            scene.sim.model().timestep(),
+        );
+        let outcome = self.outcomes.last_mut().expect("a loose ball was released");
+        let rim_z = outcome.rims.iter().map(|r| r.z).fold(0.0, f64::max);
+        if outcome.crossing.is_none() && before.z >= rim_z && p.z < rim_z {
+            let c = before + (p - before) * ((before.z - rim_z) / (before.z - p.z));
+            outcome.crossing = Some([c.x, c.y]);
+        }
+        let still = if (p - before).norm() / dt < SETTLE_SPEED {
+            still + dt
+        } else {
+            0.0
+        };
+        let done = still >= SETTLE_S || p.z < -0.5 || t - t0 > GIVE_UP_S;
+        if !done {
+            self.loose = Some((ball, t0, p, still));
+            return Ok(());
+        }
+        let landed = scoring::cup_containing(scene, &p);
+        outcome.landed_cup = landed;
+        if let Some(k) = landed {
+            self.world.take_away_cup(k)?;
+        }
+        let n = self.outcomes.len() as u64;
+        self.world.return_ball(ball, self.seed, n)?;
+        self.loose = None;
+        Ok(())
+    }
+}
+
+impl Body for Referee<'_> {
+    fn period(&self) -> f64 {
+        self.world.period()
+    }
+
+    fn observe(&self) -> Observation {
+        self.world.observe()
+    }
+
+    fn send(&mut self, command: &Command) -> Result<()> {
+        self.world.send(command)?;
+        self.after_step()
+    }
+
+    fn capture(&mut self, width: u32, height: u32) -> Result<RgbImage> {
+        self.world.capture(width, height)
+    }
+}
+
+/// One throw of a game report.
+#[derive(Debug, Clone, Serialize)]
+pub struct ThrowLine {
+    pub target: usize,
+    pub landed_cup: Option<usize>,
+    /// Horizontal distance from the target's rim centre where the ball came
+    /// down through the rim's height (null: it never did, or the hand threw
+    /// nothing).
+    pub miss_m: Option<f64>,
+    /// Where the robot's camera saw it pass the rim's height.
+    pub observed_landing: Option<[f64; 2]>,
+}
+
+/// The `beerpong game` report.
+#[derive(Debug, Clone, Serialize)]
+pub struct GameReport {
+    pub seed: u64,
+    pub rack: crate::layout::Rack,
+    pub table: crate::layout::Table,
+    pub ball: BallKind,
+    pub planner: Planner,
+    pub world: Option<crate::world::uncertainty::WorldDraw>,
+    pub throws: usize,
+    pub hits: usize,
+    pub cleared: bool,
+    pub cups_left: usize,
+    pub throws_to_clear: Option<usize>,
+    pub throw_log: Vec<ThrowLine>,
+    pub sim_time_s: f64,
+    pub wall_time_s: f64,
+}
+
+impl GameReport {
+    pub fn to_text(&self) -> String {
+        let mut s = format!(
+            "game {} ({:?} ball, {:?} table, {:?} rack, {:?} planner): {} of {} throws hit, {} cups left{}\n",
+            self.seed,
+            self.ball,
+            self.table,
+            self.rack,
+            self.planner,
+            self.hits,
+            self.throws,
+            self.cups_left,
+            self.throws_to_clear
+                .map_or(String::new(), |n| format!(", cleared in {n} throws"))
+        );
+        for (i, t) in self.throw_log.iter().enumerate() {
+            let landed = t
+                .landed_cup
+                .map_or("missed".to_owned(), |k| format!("in cup {k}"));
+            let miss = t.miss_m.map_or("-".to_owned(), |m| format!("{:.1} mm", m * 1e3));
+            s.push_str(&format!(
+                "  throw {}: at cup {}, {landed}, miss {miss}\n",
+                i + 1,
+                t.target
+            ));
+        }
+        s.push_str(&format!(
+            "{:.1} s simulated in {:.1} s\n",
+            self.sim_time_s, self.wall_time_s
+        ));
+        s
+    }
+}
+
+/// Simulated time a game may take: a throw takes about 10 s (look, pick,
+/// swing, watch, wait), the calibration about 7 s.
+pub fn time_limit_s(max_throws: usize) -> f64 {
+    60.0 + 20.0 * max_throws as f64
+}
+
+/// Plays game `seed` on `world` with `brain`: at most `max_throws` throws.
+pub fn game(
+    world: &mut World,
+    brain: &mut dyn Brain,
+    planner: Planner,
+    seed: u64,
+    max_throws: usize,
+    recorder: Option<Recorder>,
+) -> Result<GameReport> {
+    let wall = Instant::now();
+    world.set_up(seed)?;
+    world.set_time_limit(time_limit_s(max_throws));
+    let mut referee = Referee::new(world, seed, recorder);
+    let run = brain.run(&mut referee, Goal::Game { max_throws });
+    let Referee {
+        world,
+        recorder,
+        outcomes,
+        ..
+    } = referee;
+    world.set_time_limit(crate::world::EPISODE_LIMIT_S);
+    let log = run?;
+    if let Some(r) = recorder {
+        r.finish()?;
+    }
+    let throw_log: Vec<ThrowLine> = log.throws.iter().map(|t| line(t, &outcomes)).collect();
+    let hits = throw_log.iter().filter(|t| t.landed_cup.is_some()).count();
+    let cups_left = world.cups_left().len();
+    let cleared = cups_left == 0;
+    let layout: Layout = world.truth().layout;
+    Ok(GameReport {
+        seed,
+        rack: layout.rack,
+        table: layout.table,
+        ball: world.ball_kind(),
+        planner,
+        world: world.drawn().cloned(),
+        throws: throw_log.len(),
+        hits,
+        cleared,
+        cups_left,
+        throws_to_clear: cleared.then_some(throw_log.len()),
+        throw_log,
+        sim_time_s: world.truth().sim.time(),
+        wall_time_s: wall.elapsed().as_secs_f64(),
+    })
+}
+
+/// A throw as the robot logged it, with what became of the ball released
+/// nearest its planned release (within 0.5 s; none: the hand threw
+/// nothing).
+fn line(t: &ThrowRecord, outcomes: &[Outcome]) -> ThrowLine {
+    let o = outcomes
+        .iter()
+        .filter(|o| (o.t - t.release_time).abs() < 0.5)
+        .min_by(|a, b| {
+            (a.t - t.release_time)
+                .abs()
+                .total_cmp(&(b.t - t.release_time).abs())
+        });
+    let miss = o.and_then(|o| {
+        let rim = o.rims.get(t.target)?;
+        let c = o.crossing?;
+        Some((c[0] - rim.x).hypot(c[1] - rim.y))
+    });
+    ThrowLine {
+        target: t.target,
+        landed_cup: o.and_then(|o| o.landed_cup),
+        miss_m: miss,
+        observed_landing: t.observed,
+    }
+}
