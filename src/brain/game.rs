@@ -30,17 +30,24 @@ pub struct ThrowRecord {
 /// neighbour rather than on the table), and of those the nearest the robot
 /// (a shorter throw scatters less). `None` once no cup is left.
 pub fn choose_target(cups: &[Vector3<f64>], left: &[bool], rim_radius: f64) -> Option<usize> {
+    rank_targets(cups, left, rim_radius).first().copied()
+}
+
+/// The cups left, best target first (see [`choose_target`]).
+pub fn rank_targets(cups: &[Vector3<f64>], left: &[bool], rim_radius: f64) -> Vec<usize> {
     let reach = 3.0 * rim_radius;
     let neighbours = |k: usize| {
         (0..cups.len())
             .filter(|&j| j != k && left[j] && (cups[j] - cups[k]).xy().norm() <= reach)
             .count()
     };
-    (0..cups.len()).filter(|&k| left[k]).max_by(|&a, &b| {
-        neighbours(a)
-            .cmp(&neighbours(b))
-            .then(cups[b].xy().norm().total_cmp(&cups[a].xy().norm()))
-    })
+    let mut ranked: Vec<usize> = (0..cups.len()).filter(|&k| left[k]).collect();
+    ranked.sort_by(|&a, &b| {
+        neighbours(b)
+            .cmp(&neighbours(a))
+            .then(cups[a].xy().norm().total_cmp(&cups[b].xy().norm()))
+    });
+    ranked
 }
 
 /// What the robot learned from its throws: the mean error of where the
@@ -89,10 +96,13 @@ impl Residual {
 /// shortly after, each with the ball's blob nearest where the plan puts it.
 /// The flight seen is fitted as the planned one moved by a horizontal
 /// offset and late or early by a time shift (the release's own jitter):
-/// for each shift of −15..15 ms (the plan's 1 ms points), every sighting is placed at the height
-/// the shifted plan gives it and the offsets averaged; the shift whose
-/// offsets agree best wins. Returns the planned crossing moved by that
-/// offset, or `None` if the camera found the ball in fewer than 3 frames.
+/// for each shift of −15..15 ms (the plan's 1 ms points), every sighting is
+/// placed at the height the shifted plan gives it and the offsets averaged;
+/// the shift whose offsets agree best wins. Returns the planned crossing
+/// moved by that offset, or `None` if the camera found the ball in fewer
+/// than 3 frames. (A 3-D offset, fitted to the sightings' rays, is
+/// ill-conditioned: the rays from a camera 2 m up are nearly parallel; it
+/// was tried and measured worse, 6 mm against 2 mm.)
 pub fn watch_descent(
     runner: &mut Runner,
     camera: &PinholeCamera,

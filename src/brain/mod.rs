@@ -253,10 +253,11 @@ impl<T: ThrowPlanner> Player<T> {
             let (frame, cups, left) = self.look_at_table(runner, &camera, told.as_deref())?;
             // A rack it was not told about is numbered as first seen.
             told.get_or_insert_with(|| cups.clone());
-            let Some(target) = game::choose_target(&cups, &left, self.knowledge.cup.rim_radius) else {
+            let ranked = game::rank_targets(&cups, &left, self.knowledge.cup.rim_radius);
+            if ranked.is_empty() {
                 log.cleared = true;
                 break;
-            };
+            }
             let mut belief = match self.pick_from(runner, &frame, cups.clone(), log) {
                 Err(crate::Error::NoBallDetected) if misses_in_a_row < 5 => {
                     misses_in_a_row += 1;
@@ -266,10 +267,33 @@ impl<T: ThrowPlanner> Player<T> {
                 other => other?,
             };
             misses_in_a_row = 0;
-            let rim = cups[target];
-            let aimed = log.residual.aim_for(&rim);
-            belief.cups[target] = aimed;
-            self.throw_at(runner, target, &belief, log)?;
+            // The best target it can reach: what it learned may put a back
+            // cup beyond the limits.
+            runner.wait(0.2)?;
+            let mut chosen = None;
+            for &target in &ranked {
+                belief.cups[target] = log.residual.aim_for(&cups[target]);
+                match self.planner.plan(runner, target, &belief, &self.throw) {
+                    Ok(plan) => {
+                        chosen = Some((target, plan));
+                        break;
+                    }
+                    Err(crate::Error::OutOfReach { .. }) => continue,
+                    Err(e) => return Err(e),
+                }
+            }
+            let Some((target, plan)) = chosen else {
+                log::info!("no cup left within reach");
+                break;
+            };
+            let (rim, aimed) = (cups[target], belief.cups[target]);
+            log.planned_path = planned_path(&self.knowledge, &plan, &belief);
+            log.release_time = Some(crate::brain::throw::execute_swing(
+                runner,
+                &plan.swing,
+                self.throw.finger_lead,
+            )?);
+            log.throw = Some(plan);
             let t = log.release_time.unwrap_or(f64::NAN);
             let r = self.knowledge.ball.radius();
             let observed = game::watch_descent(runner, &camera, &log.planned_path, t, aimed.z, r)?;

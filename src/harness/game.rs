@@ -163,6 +163,8 @@ pub struct ThrowLine {
     pub miss_m: Option<f64>,
     /// Where the robot's camera saw it pass the rim's height.
     pub observed_landing: Option<[f64; 2]>,
+    /// Where it truly did (ground truth).
+    pub landing: Option<[f64; 2]>,
 }
 
 /// The `beerpong game` report.
@@ -294,5 +296,6 @@ fn line(t: &ThrowRecord, outcomes: &[Outcome]) -> ThrowLine {
         landed_cup: o.and_then(|o| o.landed_cup),
         miss_m: miss,
         observed_landing: t.observed,
+        landing: o.and_then(|o| o.crossing),
     }
 }

@@ -1,0 +1,119 @@
+//! Whole games (`beerpong game`): the robot clears the rack, sees where
+//! each ball went, and learns from its misses what the world did not tell
+//! it. The world takes hit cups away and returns the balls.
+
+use beerpong::brain::player;
+use beerpong::brain::throw::Planner;
+use beerpong::harness::game::{self, GameReport};
+use beerpong::layout::Layout;
+use beerpong::plant::{BallKind, Scene};
+use beerpong::world::World;
+
+mod common;
+
+fn play_game(scene: Scene, seed: u64, max_throws: usize) -> GameReport {
+    let ball = scene.ball_kind;
+    let mut world = World::new(scene).with_camera().unwrap();
+    // The brain loads its own files from the stock MJCF directory.
+    let mut brain = player(ball, Layout::default(), Planner::Model).unwrap();
+    let r = game::game(&mut world, brain.as_mut(), Planner::Model, seed, max_throws, None).unwrap();
+    eprintln!("{}", r.to_text());
+    r
+}
+
+#[test]
+fn a_nominal_game_is_cleared_and_the_robot_sees_where_each_ball_went() {
+    let r = play_game(Scene::load(BallKind::Seed).unwrap(), 1, 10);
+    assert!(r.cleared, "{}", r.to_text());
+    assert_eq!((r.cups_left, r.throws_to_clear), (0, Some(r.throws)));
+    assert_eq!(r.hits, 6);
+    for t in &r.throw_log {
+        let (seen, truth) = (t.observed_landing.unwrap(), t.landing.unwrap());
+        let error = (seen[0] - truth[0]).hypot(seen[1] - truth[1]);
+        assert!(error < 0.005, "seen {seen:?}, truly {truth:?}");
+    }
+    // Every cup hit once: no throw went at a cup already taken.
+    let mut targets: Vec<usize> = r
+        .throw_log
+        .iter()
+        .filter(|t| t.landed_cup.is_some())
+        .map(|t| t.target)
+        .collect();
+    targets.sort();
+    assert_eq!(targets, (0..6).collect::<Vec<_>>());
+}
+
+/// The ball's drag raised in the world's files only (blunt coefficient
+/// 0.225 → 0.265, C_d 0.53): the first throw falls short and misses; the
+/// robot sees where it came down and aims the next ones long by what it
+/// saw, and they go in. (At that drag the back row is beyond the UR3's
+/// limits once the robot knows it: it says so and stops.)
+#[test]
+fn the_robot_learns_a_drag_it_was_not_told_from_where_its_balls_came_down() {
+    let dir = tempfile::tempdir().unwrap();
+    common::world_with(dir.path(), "common.xml", |t| {
+        assert!(t.contains(r#"fluidcoef="0.225 0 1.5 1.0 0""#));
+        t.replace(
+            r#"fluidcoef="0.225 0 1.5 1.0 0""#,
+            r#"fluidcoef="0.265 0 1.5 1.0 0""#,
+        )
+    });
+    let scene = Scene::from_path(dir.path().join("scene_pingpong.xml"), BallKind::Pingpong).unwrap();
+    let r = play_game(scene, 2, 6);
+    for t in &r.throw_log {
+        eprintln!("seen {:?} truly {:?}", t.observed_landing, t.landing);
+    }
+    let landed: Vec<Option<usize>> = r.throw_log.iter().map(|t| t.landed_cup).collect();
+    assert_eq!(landed[0], None, "the first throw should miss: {}", r.to_text());
+    assert!(landed[1].is_some() && landed[2].is_some(), "{}", r.to_text());
+    let first = r.throw_log[0].observed_landing.unwrap();
+    let rim = r.throw_log[0].target;
+    assert!(first[0] < 1.56, "seen short of cup {rim}: {first:?}");
+}
+
+#[test]
+fn cli_game_prints_the_report_as_json() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_beerpong"))
+        .args(["game", "--seed", "1", "--max-throws", "2", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "seed",
+        "rack",
+        "table",
+        "ball",
+        "world",
+        "throws",
+        "hits",
+        "cleared",
+        "cups_left",
+        "throws_to_clear",
+        "throw_log",
+        "sim_time_s",
+        "wall_time_s",
+    ] {
+        assert!(j.get(key).is_some(), "{key} missing: {j}");
+    }
+    assert_eq!(
+        (j["rack"].as_str(), j["table"].as_str()),
+        (Some("six"), Some("seed"))
+    );
+    assert_eq!(j["throws"], 2);
+    assert_eq!(j["cleared"], false);
+    assert_eq!(j["cups_left"], 6 - j["hits"].as_u64().unwrap());
+    assert!(j["throws_to_clear"].is_null());
+    let log = j["throw_log"].as_array().unwrap();
+    assert_eq!(log.len(), 2);
+    for t in log {
+        for key in ["target", "landed_cup", "miss_m", "observed_landing"] {
+            assert!(t.get(key).is_some(), "{key} missing: {t}");
+        }
+    }
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_beerpong"))
+        .args(["game", "--max-throws", "0"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+}
