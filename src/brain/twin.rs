@@ -1,5 +1,5 @@
 //! The robot's imagined copy of the world: its own model file
-//! ([`knowledge::model_path`]), set to what it senses and believes, run as a
+//! ([`knowledge::load_model`]), set to what it senses and believes, run as a
 //! [`Body`] so that the same executive code drives it as drives the real one.
 //! Loaded once per brain and reset for every rollout.
 

@@ -2,14 +2,23 @@
 
 use super::args::{BallArg, JsonArg, LayoutArg, SeedBase, WorldArg, check_outputs};
 use crate::brain::throw::Planner;
+use crate::harness::game_sweep::{self, GameLine, GameSummary};
 use crate::harness::sweep::{self, EpisodeLine, EpisodeWriter, Shard, Summary};
 use clap::Args;
 use std::path::PathBuf;
 
 #[derive(Debug, Args)]
+#[command(group(clap::ArgGroup::new("what").required(true).args(["episodes", "games"])))]
 pub struct SweepArgs {
+    /// Episodes: one throw each.
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
-    episodes: u64,
+    episodes: Option<u64>,
+    /// Whole games instead (`beerpong game`), up to --max-throws each.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    games: Option<u64>,
+    /// Most throws of a game.
+    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u64).range(1..=200), requires = "games")]
+    max_throws: u64,
     /// Worker threads (one simulation each).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=256))]
     jobs: u64,
@@ -35,7 +44,10 @@ pub struct SweepArgs {
 
 pub fn sweep(a: SweepArgs) -> anyhow::Result<()> {
     check_outputs(&[a.out.as_deref()], &[])?;
-    let episodes = a.episodes as usize;
+    if let Some(games) = a.games {
+        return sweep_games(&a, games as usize);
+    }
+    let episodes = a.episodes.unwrap_or(0) as usize;
     let indices = a
         .shard
         .map_or_else(|| (0..episodes).collect(), |s| s.indices(episodes));
@@ -47,19 +59,43 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<()> {
         }
         bar.inc(1);
     };
-    let setup = sweep::Setup {
-        ball: a.ball.ball,
-        layout: a.layout.get(),
-        world: a.world.world.clone(),
-        planner: a.planner,
-    };
     let (base, jobs) = (a.base.seed_base, a.jobs as usize);
-    let lines = sweep::run(&setup, base, &indices, jobs, &on_done)?;
+    let lines = sweep::run(&setup(&a), base, &indices, jobs, &on_done)?;
     bar.finish_and_clear();
     if let Some(f) = file {
         f.finish()?;
     }
     let summary = Summary::of(&lines);
+    a.output.print(&summary, || summary.to_text())
+}
+
+fn setup(a: &SweepArgs) -> sweep::Setup {
+    sweep::Setup {
+        ball: a.ball.ball,
+        layout: a.layout.get(),
+        world: a.world.world.clone(),
+        planner: a.planner,
+    }
+}
+
+/// `sweep --games N`: the games' lines, then their summary.
+fn sweep_games(a: &SweepArgs, games: usize) -> anyhow::Result<()> {
+    let indices = a.shard.map_or_else(|| (0..games).collect(), |s| s.indices(games));
+    let file = a.out.as_deref().map(EpisodeWriter::create).transpose()?;
+    let bar = indicatif::ProgressBar::new(indices.len() as u64);
+    let on_done = |line: &GameLine| {
+        if let Some(f) = &file {
+            f.write_json(line);
+        }
+        bar.inc(1);
+    };
+    let (base, jobs, max) = (a.base.seed_base, a.jobs as usize, a.max_throws as usize);
+    let lines = game_sweep::run(&setup(a), base, &indices, jobs, max, &on_done)?;
+    bar.finish_and_clear();
+    if let Some(f) = file {
+        f.finish()?;
+    }
+    let summary = GameSummary::of(&lines);
     a.output.print(&summary, || summary.to_text())
 }
 
@@ -72,6 +108,19 @@ pub struct SummarizeArgs {
 }
 
 pub fn summarize(a: SummarizeArgs) -> anyhow::Result<()> {
+    let first = std::fs::read_to_string(&a.files[0]).unwrap_or_default();
+    if first
+        .lines()
+        .find(|l| !l.trim().is_empty())
+        .is_some_and(game_sweep::is_game_line)
+    {
+        let mut lines = Vec::new();
+        for f in &a.files {
+            lines.extend(game_sweep::read_game_lines(f)?);
+        }
+        let summary = GameSummary::of(&lines);
+        return a.output.print(&summary, || summary.to_text());
+    }
     let mut lines = Vec::new();
     for f in &a.files {
         lines.extend(sweep::read_episode_lines(f)?);

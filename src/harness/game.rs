@@ -153,7 +153,7 @@ impl Body for Referee<'_> {
 }
 
 /// One throw of a game report.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct ThrowLine {
     pub target: usize,
     pub landed_cup: Option<usize>,
@@ -168,7 +168,7 @@ pub struct ThrowLine {
 }
 
 /// The `beerpong game` report.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct GameReport {
     pub seed: u64,
     pub rack: crate::layout::Rack,

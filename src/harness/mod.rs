@@ -5,6 +5,7 @@ pub mod demo;
 pub mod drop_test;
 pub mod evaluation;
 pub mod game;
+pub mod game_sweep;
 pub mod images;
 pub mod info;
 pub mod pick;

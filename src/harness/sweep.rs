@@ -147,6 +147,11 @@ impl EpisodeWriter {
 
     /// Appends a line; an error is kept for [`EpisodeWriter::finish`].
     pub fn write(&self, line: &EpisodeLine) {
+        self.write_json(line)
+    }
+
+    /// Appends any line (a game's, say) as JSON.
+    pub fn write_json(&self, line: &impl Serialize) {
         use std::io::Write;
         let mut guard = self.file.lock().unwrap_or_else(|p| p.into_inner());
         let (file, error) = &mut *guard;

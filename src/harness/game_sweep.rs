@@ -1,0 +1,301 @@
+//! Many games (`sweep --games N`): run on worker threads, written as JSON
+//! lines, summarized (`summarize` reads them back) with the throws it took
+//! to clear the rack and the hit rate by throw index.
+
+use crate::error::{Error, Result};
+use crate::harness::game::{self, GameReport};
+use crate::harness::sensitivity::wilson;
+use crate::harness::sweep::{Setup, episode_seed};
+use crate::world::World;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// One game of a sweep: its report, or the error that ended it.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct GameLine {
+    pub index: usize,
+    #[serde(default)]
+    pub error: Option<String>,
+    #[serde(flatten)]
+    pub report: Option<GameReport>,
+    /// The seed (also in the report; here for games that failed).
+    #[serde(rename = "game_seed")]
+    pub seed: u64,
+}
+
+/// Runs games `indices` of `setup` (at most `max_throws` throws each) on
+/// `jobs` threads; `on_done` sees each line.
+pub fn run(
+    setup: &Setup,
+    seed_base: u64,
+    indices: &[usize],
+    jobs: usize,
+    max_throws: usize,
+    on_done: &(dyn Fn(&GameLine) + Sync),
+) -> Result<Vec<GameLine>> {
+    let next = AtomicUsize::new(0);
+    let lines = Mutex::new(Vec::with_capacity(indices.len()));
+    std::thread::scope(|s| -> Result<()> {
+        let handles: Vec<_> = (0..jobs.clamp(1, indices.len().max(1)))
+            .map(|_| {
+                s.spawn(|| -> Result<()> {
+                    let mut world =
+                        World::load_layout(setup.ball, setup.layout, setup.world.clone())?.with_camera()?;
+                    let mut brain = crate::brain::player(setup.ball, setup.layout, setup.planner)?;
+                    while let Some(&index) = indices.get(next.fetch_add(1, Ordering::Relaxed)) {
+                        let (seed, _) = episode_seed(seed_base, index, 1);
+                        let played =
+                            game::game(&mut world, brain.as_mut(), setup.planner, seed, max_throws, None);
+                        let line = GameLine {
+                            index,
+                            seed,
+                            error: played.as_ref().err().map(|e| e.to_string()),
+                            report: played.ok(),
+                        };
+                        on_done(&line);
+                        lines.lock().unwrap_or_else(|p| p.into_inner()).push(line);
+                    }
+                    Ok(())
+                })
+            })
+            .collect();
+        for h in handles {
+            h.join().map_err(|_| Error::WorkerPanicked)??;
+        }
+        Ok(())
+    })?;
+    let mut lines = lines.into_inner().unwrap_or_else(|p| p.into_inner());
+    lines.sort_by_key(|l| l.index);
+    Ok(lines)
+}
+
+/// Whether a JSON line is a game's (it has a throw log or names a game seed).
+pub fn is_game_line(text: &str) -> bool {
+    serde_json::from_str::<serde_json::Value>(text).is_ok_and(|v| v.get("game_seed").is_some())
+}
+
+/// Reads a game sweep's JSON lines, skipping blank lines.
+pub fn read_game_lines(path: &Path) -> Result<Vec<GameLine>> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(n, l)| {
+            serde_json::from_str(l).map_err(|e| Error::Parse {
+                path: path.to_path_buf(),
+                line: n + 1,
+                message: format!("not a game line: {e}"),
+            })
+        })
+        .collect()
+}
+
+/// Hits of the throws with one index (1 = each game's first throw).
+#[derive(Debug, Clone, Serialize)]
+pub struct ThrowIndexRate {
+    pub throw: usize,
+    pub throws: usize,
+    pub hits: usize,
+    pub hit_rate: f64,
+    pub wilson_lo: f64,
+    pub wilson_hi: f64,
+}
+
+/// The summary of a game sweep.
+#[derive(Debug, Clone, Serialize)]
+pub struct GameSummary {
+    pub games: usize,
+    pub failed: usize,
+    pub failures: Vec<String>,
+    pub cleared: usize,
+    /// Throws to clear, over the games cleared: median and 90th percentile.
+    pub throws_to_clear_median: Option<f64>,
+    pub throws_to_clear_p90: Option<f64>,
+    /// How many games took each number of throws to clear (index = throws).
+    pub throws_to_clear_histogram: Vec<usize>,
+    pub throws: usize,
+    pub hits: usize,
+    pub hit_rate: f64,
+    pub by_throw_index: Vec<ThrowIndexRate>,
+}
+
+impl GameSummary {
+    pub fn of(lines: &[GameLine]) -> GameSummary {
+        let reports: Vec<&GameReport> = lines.iter().filter_map(|l| l.report.as_ref()).collect();
+        let failures: Vec<String> = lines
+            .iter()
+            .filter_map(|l| {
+                l.error
+                    .as_ref()
+                    .map(|e| format!("game {} (seed {}): {e}", l.index, l.seed))
+            })
+            .collect();
+        let mut to_clear: Vec<usize> = reports.iter().filter_map(|r| r.throws_to_clear).collect();
+        to_clear.sort_unstable();
+        let mut histogram = vec![0; to_clear.last().map_or(0, |m| m + 1)];
+        for n in &to_clear {
+            histogram[*n] += 1;
+        }
+        let longest = reports.iter().map(|r| r.throw_log.len()).max().unwrap_or(0);
+        let by_throw_index = (0..longest)
+            .map(|i| {
+                let at: Vec<bool> = reports
+                    .iter()
+                    .filter_map(|r| r.throw_log.get(i).map(|t| t.landed_cup.is_some()))
+                    .collect();
+                let hits = at.iter().filter(|h| **h).count();
+                let (lo, hi) = wilson(hits, at.len());
+                ThrowIndexRate {
+                    throw: i + 1,
+                    throws: at.len(),
+                    hits,
+                    hit_rate: hits as f64 / at.len().max(1) as f64,
+                    wilson_lo: lo,
+                    wilson_hi: hi,
+                }
+            })
+            .collect();
+        let (throws, hits) = reports
+            .iter()
+            .fold((0, 0), |(t, h), r| (t + r.throws, h + r.hits));
+        GameSummary {
+            games: lines.len(),
+            failed: failures.len(),
+            failures,
+            cleared: to_clear.len(),
+            throws_to_clear_median: quantile(&to_clear, 0.5),
+            throws_to_clear_p90: quantile(&to_clear, 0.9),
+            throws_to_clear_histogram: histogram,
+            throws,
+            hits,
+            hit_rate: hits as f64 / throws.max(1) as f64,
+            by_throw_index,
+        }
+    }
+
+    pub fn to_text(&self) -> String {
+        let f = |q: Option<f64>| q.map_or("—".to_owned(), |v| format!("{v}"));
+        let mut s = format!(
+            "{} games ({} failed): {} cleared, throws to clear median {}, 90th percentile {}; {} of {} throws hit ({:.1} %)\n",
+            self.games,
+            self.failed,
+            self.cleared,
+            f(self.throws_to_clear_median),
+            f(self.throws_to_clear_p90),
+            self.hits,
+            self.throws,
+            100.0 * self.hit_rate
+        );
+        for r in &self.by_throw_index {
+            s.push_str(&format!(
+                "  throw {:>2}: {:>4}/{:<4} {:5.1} % ({:.1}–{:.1})\n",
+                r.throw,
+                r.hits,
+                r.throws,
+                100.0 * r.hit_rate,
+                100.0 * r.wilson_lo,
+                100.0 * r.wilson_hi
+            ));
+        }
+        for e in &self.failures {
+            s.push_str(&format!("  {e}\n"));
+        }
+        s
+    }
+}
+
+/// The `q` quantile of sorted values (nearest rank); `None` if empty.
+fn quantile(sorted: &[usize], q: f64) -> Option<f64> {
+    let n = sorted.len();
+    (n > 0).then(|| sorted[((q * n as f64).ceil() as usize).clamp(1, n) - 1] as f64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::harness::game::ThrowLine;
+
+    fn game(index: usize, hits: &[bool], cups: usize) -> GameLine {
+        let throw_log: Vec<ThrowLine> = hits
+            .iter()
+            .map(|h| ThrowLine {
+                target: 0,
+                landed_cup: h.then_some(0),
+                miss_m: Some(0.01),
+                observed_landing: None,
+                landing: None,
+            })
+            .collect();
+        let n_hits = hits.iter().filter(|h| **h).count();
+        let cleared = n_hits == cups;
+        GameLine {
+            index,
+            seed: index as u64,
+            error: None,
+            report: Some(GameReport {
+                seed: index as u64,
+                rack: Default::default(),
+                table: Default::default(),
+                ball: Default::default(),
+                planner: crate::brain::throw::Planner::Model,
+                world: None,
+                throws: hits.len(),
+                hits: n_hits,
+                cleared,
+                cups_left: cups - n_hits,
+                throws_to_clear: cleared.then_some(hits.len()),
+                throw_log,
+                sim_time_s: 1.0,
+                wall_time_s: 1.0,
+            }),
+        }
+    }
+
+    #[test]
+    fn a_game_summary_counts_throws_to_clear_and_hits_by_throw_index() {
+        let lines = [
+            game(0, &[true; 6], 6),
+            game(1, &[false, true, true, false, true, true, true, true], 6),
+            game(2, &[false, false, true], 6),
+            GameLine {
+                index: 3,
+                seed: 3,
+                error: Some("no ball".into()),
+                report: None,
+            },
+        ];
+        let s = GameSummary::of(&lines);
+        assert_eq!((s.games, s.failed, s.cleared), (4, 1, 2));
+        assert_eq!(
+            (s.throws_to_clear_median, s.throws_to_clear_p90),
+            (Some(6.0), Some(8.0))
+        );
+        assert_eq!(s.throws_to_clear_histogram[6], 1);
+        assert_eq!(s.throws_to_clear_histogram[8], 1);
+        assert_eq!((s.throws, s.hits), (17, 13));
+        let first = &s.by_throw_index[0];
+        assert_eq!((first.throws, first.hits), (3, 1));
+        assert_eq!(s.by_throw_index[7].throws, 1);
+        // Written and read back as JSON lines; told apart from episodes.
+        let text = serde_json::to_string(&lines[1]).unwrap();
+        assert!(is_game_line(&text));
+        let back: GameLine = serde_json::from_str(&text).unwrap();
+        assert_eq!(back.report.unwrap().throws, 8);
+        let failed: GameLine = serde_json::from_str(&serde_json::to_string(&lines[3]).unwrap()).unwrap();
+        assert!(failed.report.is_none() && failed.error.is_some());
+        assert!(!is_game_line(r#"{"index":0,"seed":1,"target":0}"#));
+    }
+
+    #[test]
+    fn quantiles_are_nearest_rank() {
+        assert_eq!(quantile(&[], 0.5), None);
+        assert_eq!(quantile(&[6, 7, 8, 9, 10], 0.5), Some(8.0));
+        assert_eq!(quantile(&[6, 7, 8, 9, 10], 0.9), Some(10.0));
+        assert_eq!(quantile(&[6], 0.9), Some(6.0));
+    }
+}
