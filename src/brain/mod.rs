@@ -14,6 +14,7 @@ pub mod latency;
 pub mod limits;
 pub mod perception;
 pub mod pick;
+pub mod reach;
 pub mod runner;
 pub mod throw;
 pub mod twin;
