@@ -288,13 +288,7 @@ impl<T: ThrowPlanner> Player<T> {
                 break;
             };
             let (rim, aimed) = (cups[target], belief.cups[target]);
-            log.planned_path = planned_path(&self.knowledge, &plan, &belief);
-            log.release_time = Some(crate::brain::throw::execute_swing(
-                runner,
-                &plan.swing,
-                self.throw.finger_lead,
-            )?);
-            log.throw = Some(plan);
+            self.execute(runner, plan, &belief, log)?;
             let t = log.release_time.unwrap_or(f64::NAN);
             let r = self.knowledge.ball.radius();
             let observed = game::watch_descent(runner, &camera, &log.planned_path, t, aimed.z, r)?;
@@ -324,6 +318,18 @@ impl<T: ThrowPlanner> Player<T> {
     ) -> Result<()> {
         runner.wait(0.2)?;
         let plan = self.planner.plan(runner, cup, belief, &self.throw)?;
+        self.execute(runner, plan, belief, log)
+    }
+
+    /// Swings and releases as `plan` says; logs the plan, its flight and
+    /// the release time.
+    fn execute(
+        &mut self,
+        runner: &mut Runner,
+        plan: ThrowPlan,
+        belief: &Belief,
+        log: &mut BrainLog,
+    ) -> Result<()> {
         log.planned_path = planned_path(&self.knowledge, &plan, belief);
         log.release_time = Some(crate::brain::throw::execute_swing(
             runner,

@@ -78,21 +78,7 @@ pub fn is_game_line(text: &str) -> bool {
 
 /// Reads a game sweep's JSON lines, skipping blank lines.
 pub fn read_game_lines(path: &Path) -> Result<Vec<GameLine>> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    text.lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty())
-        .map(|(n, l)| {
-            serde_json::from_str(l).map_err(|e| Error::Parse {
-                path: path.to_path_buf(),
-                line: n + 1,
-                message: format!("not a game line: {e}"),
-            })
-        })
-        .collect()
+    crate::harness::sweep::read_json_lines(path, "a game")
 }
 
 /// Hits of the throws with one index (1 = each game's first throw).

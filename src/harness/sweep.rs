@@ -178,6 +178,12 @@ impl EpisodeWriter {
 /// Reads a sweep's JSON lines (`sweep --out`), skipping blank lines; a line
 /// that is not an episode is an error naming the file and the line.
 pub fn read_episode_lines(path: &Path) -> Result<Vec<EpisodeLine>> {
+    read_json_lines(path, "an episode")
+}
+
+/// Reads a file of JSON lines of `T`, skipping blank lines; a line that is
+/// not one is an error naming the file, the line and `what` it should be.
+pub fn read_json_lines<T: serde::de::DeserializeOwned>(path: &Path, what: &str) -> Result<Vec<T>> {
     let io = |source| Error::Io {
         path: path.to_path_buf(),
         source,
@@ -190,7 +196,7 @@ pub fn read_episode_lines(path: &Path) -> Result<Vec<EpisodeLine>> {
             serde_json::from_str(l).map_err(|e| Error::Parse {
                 path: path.to_path_buf(),
                 line: n + 1,
-                message: format!("not an episode line: {e}"),
+                message: format!("not {what} line: {e}"),
             })
         })
         .collect()

@@ -2,13 +2,13 @@
 //! is taken away once the ball has settled in it, and the ball boy puts a
 //! thrown ball back at a random spot on the robot's side of the table.
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::plant::NUM_BALLS;
 use crate::world::World;
-use crate::world::placement::PlacementConfig;
+use crate::world::placement::{self, PlacementConfig};
 use crate::world::uncertainty;
 use nalgebra::Vector3;
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 /// Where a taken cup goes: under the floor, out of every camera's view
@@ -41,24 +41,13 @@ impl World {
     pub fn return_ball(&mut self, i: usize, seed: u64, n: u64) -> Result<Vector3<f64>> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed ^ n.wrapping_mul(0x9E37_79B9_7F4A_7C15));
         rng.set_stream(BALL_BOY_STREAM);
-        let cfg = PlacementConfig::default();
-        let r = self.scene.ball_kind.radius();
-        let max_y = 0.5 * self.scene.layout.table.spec().width - 0.03;
+        let cfg = placement::on_table(&PlacementConfig::default(), &self.scene);
         let others: Vec<Vector3<f64>> = (0..NUM_BALLS)
             .filter(|&j| j != i)
             .map(|j| self.scene.true_ball_position(j))
             .collect();
-        for _ in 0..10_000 {
-            let u: f64 = rng.random_range(0.0..1.0);
-            let rho = (cfg.min_radius.powi(2) + u * (cfg.max_radius.powi(2) - cfg.min_radius.powi(2))).sqrt();
-            let phi: f64 = rng.random_range(-cfg.max_bearing..cfg.max_bearing);
-            let p = Vector3::new(rho * phi.cos(), rho * phi.sin(), r);
-            let apart = others.iter().all(|q| (p - q).norm() >= 2.0 * r + cfg.min_gap);
-            if apart && p.y.abs() <= max_y {
-                self.scene.place_ball(i, p)?;
-                return Ok(p);
-            }
-        }
-        Err(Error::PlacementFailed { tries: 10_000 })
+        let p = placement::free_spot(&mut rng, &cfg, self.scene.ball_kind.radius(), &others)?;
+        self.scene.place_ball(i, p)?;
+        Ok(p)
     }
 }

@@ -52,24 +52,40 @@ pub fn ball_positions(seed: u64, ball: BallKind, cfg: &PlacementConfig) -> Resul
     let r = ball.radius();
     let mut out = [Vector3::zeros(); NUM_BALLS];
     for i in 0..NUM_BALLS {
-        let mut tries = 0;
-        out[i] = loop {
-            tries += 1;
-            if tries > 10_000 {
-                return Err(Error::PlacementFailed { tries: tries - 1 });
-            }
-            // Uniform over the annular sector's area.
-            let u: f64 = rng.random_range(0.0..1.0);
-            let rho = (cfg.min_radius.powi(2) + u * (cfg.max_radius.powi(2) - cfg.min_radius.powi(2))).sqrt();
-            let phi: f64 = rng.random_range(-cfg.max_bearing..cfg.max_bearing);
-            let p = Vector3::new(rho * phi.cos(), rho * phi.sin(), r);
-            let apart = out[..i].iter().all(|q| (p - q).norm() >= 2.0 * r + cfg.min_gap);
-            if apart && p.y.abs() <= cfg.max_abs_y {
-                break p;
-            }
-        };
+        out[i] = free_spot(&mut rng, cfg, r, &out[..i])?;
     }
     Ok(out)
+}
+
+/// A resting spot for a ball of radius `r` in the placement region, at
+/// least `2r + min_gap` from every ball of `others` and within
+/// `max_abs_y`; drawn (uniform over the annular sector's area) until one
+/// fits.
+pub fn free_spot(
+    rng: &mut ChaCha8Rng,
+    cfg: &PlacementConfig,
+    r: f64,
+    others: &[Vector3<f64>],
+) -> Result<Vector3<f64>> {
+    for _ in 0..10_000 {
+        let u: f64 = rng.random_range(0.0..1.0);
+        let rho = (cfg.min_radius.powi(2) + u * (cfg.max_radius.powi(2) - cfg.min_radius.powi(2))).sqrt();
+        let phi: f64 = rng.random_range(-cfg.max_bearing..cfg.max_bearing);
+        let p = Vector3::new(rho * phi.cos(), rho * phi.sin(), r);
+        let apart = others.iter().all(|q| (p - q).norm() >= 2.0 * r + cfg.min_gap);
+        if apart && p.y.abs() <= cfg.max_abs_y {
+            return Ok(p);
+        }
+    }
+    Err(Error::PlacementFailed { tries: 10_000 })
+}
+
+/// `cfg` kept on `scene`'s table: ball centres 3 cm in from its long edges.
+pub fn on_table(cfg: &PlacementConfig, scene: &Scene) -> PlacementConfig {
+    PlacementConfig {
+        max_abs_y: cfg.max_abs_y.min(0.5 * scene.layout.table.spec().width - 0.03),
+        ..*cfg
+    }
 }
 
 /// Arm pose at the start of an episode: upright, out of the overhead
@@ -111,11 +127,7 @@ pub fn set_up(scene: &mut Scene, seed: u64, cfg: &PlacementConfig) -> Result<[Ve
         scene.sim.qpos_mut()[adr] = q;
     }
     place_rack(scene, seed)?;
-    let cfg = PlacementConfig {
-        max_abs_y: cfg.max_abs_y.min(0.5 * scene.layout.table.spec().width - 0.03),
-        ..*cfg
-    };
-    let positions = ball_positions(seed, scene.ball_kind, &cfg)?;
+    let positions = ball_positions(seed, scene.ball_kind, &on_table(cfg, scene))?;
     for (i, p) in positions.iter().enumerate() {
         scene.place_ball(i, *p)?;
     }
