@@ -81,12 +81,23 @@ fn balls_stay_on_the_narrow_regulation_table() {
     }
 }
 
-/// The regulation rack lies 2.0–2.3 m from the robot's base: past what a
-/// swing of joints 2–4 within the UR3's speed limits can throw. The robot
-/// says so with the numbers instead of throwing short.
+/// The regulation rack lies 2.0–2.3 m from the robot's base: past what the
+/// swing of joints 2–4 can throw. The swing over every joint throws the
+/// seed ball to its apex and its back corner (the base and wrist 2 swing
+/// too, every joint within its limit); the ping-pong ball, slowed more by
+/// the air, stays out of reach even of it, and the robot says so with the
+/// numbers instead of throwing short.
 #[test]
-fn the_regulation_rack_is_out_of_reach_of_the_three_joint_swing_with_the_numbers() {
-    let mut w = world(BallKind::Seed, Layout::new(Table::Regulation, Rack::Six));
+fn the_six_joint_swing_reaches_the_regulation_rack_with_the_seed_ball_not_the_pingpong_ball() {
+    let mut w = world(BallKind::Seed, Layout::new(Table::Regulation, Rack::Ten));
+    for cup in [0, 9] {
+        let r = play::episode(&mut w, Planner::Model, 3, cup).unwrap();
+        assert_eq!(r.landed_cup, Some(cup), "{}", r.to_text());
+        let peak = r.peak_joint_speed_frac;
+        assert!(peak[0] > 0.5 && peak[4] > 0.5, "{peak:?}");
+        assert!(peak.iter().all(|&p| p <= 1.0), "{peak:?}");
+    }
+    let mut w = world(BallKind::Pingpong, Layout::new(Table::Regulation, Rack::Ten));
     let err = play::episode(&mut w, Planner::Model, 3, 0).unwrap_err();
     match &err {
         Error::OutOfReach {
@@ -96,7 +107,7 @@ fn the_regulation_rack_is_out_of_reach_of_the_three_joint_swing_with_the_numbers
             ..
         } => {
             assert_eq!(*cup, 0);
-            assert!(needed > available && *available > 3.0, "{err}");
+            assert!(needed > available && *available > 4.4, "{err}");
         }
         other => panic!("{other:?}"),
     }

@@ -3,7 +3,8 @@
 //! back rows need.
 
 use beerpong::brain::knowledge::{Knowledge, flight_model};
-use beerpong::brain::reach::{fastest_release, needed_speed};
+use beerpong::brain::reach::{ReleaseRules, design_long_release, fastest_release, long_carry, needed_speed};
+use beerpong::brain::throw::LONG_RELEASE;
 use beerpong::layout::{Layout, Rack, Table};
 use beerpong::plant::BallKind;
 use nalgebra::Vector3;
@@ -57,4 +58,43 @@ fn the_limits_allow_releases_faster_than_the_back_rows_need() {
             );
         }
     }
+}
+
+/// The long throw's release (`throw::LONG_RELEASE`, every joint swinging)
+/// is as good as the design search finds again, within 2 cm of carry; from
+/// it the seed ball carries past the regulation rack's farthest rim, the
+/// ping-pong ball not even to its apex (the robot would have to stand
+/// closer). The carries are printed for the README.
+#[test]
+fn the_long_release_is_the_designs_best_and_carries_the_seed_ball_past_the_regulation_rack() {
+    let limits = Knowledge::load(BallKind::Seed).unwrap().limits;
+    let rules = ReleaseRules::default();
+    let e = LONG_RELEASE.elevation_deg.to_radians();
+    let table = Table::Regulation;
+    let rim_z = table.cup().height;
+    let spots = Layout::new(table, Rack::Ten).spots();
+    let carry = |ball| {
+        let c = long_carry(&LONG_RELEASE.pose, e, &flight_model(ball), &limits, rim_z, &rules).unwrap();
+        eprintln!(
+            "{ball:?} on the regulation table: the long release carries {c:.3} m; rows at {:.3}, {:.3}, {:.3}, {:.3} m",
+            spots[0][0], spots[1][0], spots[3][0], spots[6][0]
+        );
+        c
+    };
+    let seed = carry(BallKind::Seed);
+    let farthest = spots.iter().map(|s| s[0].hypot(s[1])).fold(0.0, f64::max);
+    assert!(seed > farthest + 0.01, "{seed} against {farthest}");
+    let pingpong = carry(BallKind::Pingpong);
+    assert!(pingpong < spots[0][0], "{pingpong}");
+    let (best, pose) = design_long_release(
+        e,
+        &flight_model(BallKind::Seed),
+        &limits,
+        rim_z,
+        &rules,
+        (20_000, 6),
+    );
+    let p = beerpong::brain::kinematics::grip_position(&LONG_RELEASE.pose);
+    eprintln!("the search's best: {best:.3} m from {pose:?}; the stored pose releases at {p:.3?}");
+    assert!(best < seed + 0.02, "the search found {best:.3} m from {pose:?}");
 }

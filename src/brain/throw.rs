@@ -31,6 +31,90 @@ use nalgebra::{Isometry3, Point3, Vector3, Vector6};
 /// grip point lies 0.11 m to the side of the arm's plane (Table 1: joint 5 at y = 0.11).
 const PLANE_OFFSET: f64 = 0.11;
 
+/// The long throw's release, designed with `brain::reach` (the search in
+/// `tests/reach.rs`): the pose (base at zero) and elevation whose fastest
+/// release along the throw within every joint's speed limit carries the
+/// seed ball farthest, with the ball 0.3 m up, the arm 8 cm over the table
+/// at release and 5 cm all along the swing. Wrist 3 turns a gap between two
+/// fingers towards the way the ball leaves the hand.
+pub const LONG_RELEASE: LongRelease = LongRelease {
+    pose: [0.0, -1.9145, -0.0946, -1.1232, -1.0261, -1.7207],
+    elevation_deg: 30.0,
+};
+
+/// A release pose (base at zero) and the elevation of the throw from it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LongRelease {
+    pub pose: Joints,
+    pub elevation_deg: f64,
+}
+
+/// A swing's shape: its release pose with the base at zero and its joint
+/// speeds at scale 1. The base turns the whole shape to aim (a turn about
+/// the base axis turns the release state with it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SwingShape {
+    pub kind: SwingKind,
+    pub release: Joints,
+    /// Joint speeds at scale 1: `fraction` of `rate`.
+    pub rate: Joints,
+    pub fraction: f64,
+    /// How far the release direction's line passes to the left of the base
+    /// axis (m): the base turns this much further right to aim.
+    pub plane_offset: f64,
+}
+
+/// Which joints swing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SwingKind {
+    /// Shoulder, elbow and wrist 1 in the arm's plane (the seed's swing).
+    Arm,
+    /// Every joint, for the fastest release along the throw.
+    Full,
+}
+
+impl SwingShape {
+    /// Shoulder, elbow and wrist 1 at `speed_fraction` of their limits to
+    /// `release_shape`; the other joints hold.
+    pub fn arm(cfg: &ThrowConfig, limits: &Limits) -> SwingShape {
+        let [s2, s3, s4] = cfg.release_shape;
+        SwingShape {
+            kind: SwingKind::Arm,
+            release: [0.0, s2, s3, s4, -std::f64::consts::FRAC_PI_2, cfg.release_wrist3],
+            rate: std::array::from_fn(|i| if (1..4).contains(&i) { limits.speed[i] } else { 0.0 }),
+            fraction: cfg.speed_fraction,
+            plane_offset: PLANE_OFFSET,
+        }
+    }
+
+    /// Every joint, at `speed_fraction` of the fastest release along the
+    /// throw from `r` that the speed limits allow (`reach::exact_speed`).
+    pub fn full(r: &LongRelease, speed_fraction: f64, limits: &Limits) -> Option<SwingShape> {
+        let e = r.elevation_deg.to_radians();
+        let u = Vector3::new(e.cos(), 0.0, e.sin());
+        let (_, qd) = crate::brain::reach::exact_speed(&r.pose, &u, limits)?;
+        Some(SwingShape {
+            kind: SwingKind::Full,
+            release: r.pose,
+            rate: qd,
+            fraction: speed_fraction,
+            plane_offset: kinematics::grip_position(&r.pose).y,
+        })
+    }
+
+    /// The shapes to try, shortest swing first: the arm's, then (if the
+    /// configuration has one) the long throw's.
+    pub fn all(cfg: &ThrowConfig, limits: &Limits) -> Vec<SwingShape> {
+        let long = cfg
+            .long_release
+            .and_then(|r| SwingShape::full(&r, cfg.speed_fraction, limits));
+        std::iter::once(SwingShape::arm(cfg, limits))
+            .chain(long)
+            .collect()
+    }
+}
+
 /// Parameters of the throw.
 #[derive(Debug, Clone)]
 pub struct ThrowConfig {
@@ -49,6 +133,8 @@ pub struct ThrowConfig {
     pub iterations: usize,
     /// Stop refining when the predicted miss is below this (m).
     pub tolerance: f64,
+    /// The swing over every joint for cups the arm's swing cannot reach.
+    pub long_release: Option<LongRelease>,
 }
 
 impl Default for ThrowConfig {
@@ -63,6 +149,7 @@ impl Default for ThrowConfig {
             finger_lead: 0.15,
             iterations: 8,
             tolerance: 0.002,
+            long_release: Some(LONG_RELEASE),
         }
     }
 }
@@ -174,6 +261,8 @@ pub struct Belief {
 #[derive(Debug, Clone)]
 pub struct ThrowPlan {
     pub cup: usize,
+    /// Which joints swing.
+    pub kind: SwingKind,
     pub swing: Swing,
     /// Speed scale (1 = `speed_fraction` of the limits) and aim correction (rad).
     pub scale: f64,
@@ -227,48 +316,36 @@ fn needed_speed(
     Some(hi * fastest.vel.norm())
 }
 
-/// Base angle that puts the throw plane through the cup (seed: θ1 = β − α).
-fn aim(cup: &Vector3<f64>) -> Result<f64> {
+/// Base angle that puts the throw plane, `offset` to the left of the base
+/// axis, through the cup (seed: θ1 = β − α).
+fn aim(cup: &Vector3<f64>, offset: f64) -> Result<f64> {
     let l = cup.xy().norm();
-    if l <= PLANE_OFFSET {
+    if l <= offset.abs() {
         return Err(unreachable(
             cup,
             Unreachable::InsideWristOffset {
                 distance: l,
-                offset: PLANE_OFFSET,
+                offset: offset.abs(),
             },
         ));
     }
-    Ok(cup.y.atan2(cup.x) - (PLANE_OFFSET / l).asin())
+    Ok(cup.y.atan2(cup.x) - (offset / l).asin())
 }
 
+/// The swing of `shape` at `scale`, aimed at `cup` and turned `aim_offset`
+/// further.
 fn swing_for(
     cup: &Vector3<f64>,
     scale: f64,
     aim_offset: f64,
-    hold: &Joints,
+    shape: &SwingShape,
     cfg: &ThrowConfig,
     limits: &Limits,
     dt: f64,
 ) -> Result<Swing> {
-    let [s2, s3, s4] = cfg.release_shape;
-    let _ = hold;
-    let release = [
-        aim(cup)? + aim_offset,
-        s2,
-        s3,
-        s4,
-        -std::f64::consts::FRAC_PI_2,
-        cfg.release_wrist3,
-    ];
-    // Shoulder, elbow and wrist 1 swing; the other joints hold.
-    let qd: Joints = std::array::from_fn(|i| {
-        if (1..4).contains(&i) {
-            scale * cfg.speed_fraction * limits.speed[i]
-        } else {
-            0.0
-        }
-    });
+    let mut release = shape.release;
+    release[0] += aim(cup, shape.plane_offset)? + aim_offset;
+    let qd = shape.rate.map(|v| scale * shape.fraction * v);
     Swing::new(release, qd, limits, cfg.accel_fraction, dt)
 }
 
@@ -379,7 +456,8 @@ pub fn plan_throw_seed(
     let limits = runner.limits;
     let dt = runner.period();
     let g = -knowledge::flight_model(ball).gravity.z;
-    let unit = swing_for(&rim, 1.0, 0.0, &runner.hold, cfg, &limits, dt)?;
+    let shape = SwingShape::arm(cfg, &limits);
+    let unit = swing_for(&rim, 1.0, 0.0, &shape, cfg, &limits, dt)?;
     let s = nominal_release(&unit, belief);
     let d = (rim - s.pos).xy().norm();
     let h = s.pos.z - rim.z;
@@ -399,12 +477,13 @@ pub fn plan_throw_seed(
             short: None,
         });
     }
-    let swing = swing_for(&rim, scale, 0.0, &runner.hold, cfg, &limits, dt)?;
+    let swing = swing_for(&rim, scale, 0.0, &shape, cfg, &limits, dt)?;
     let coast = SEED_RELEASE_DELAY - swing.duration();
     let swing = swing.with_coast(coast.max(0.0), &limits)?;
     let n = nominal_release(&swing, belief);
     Ok(ThrowPlan {
         cup,
+        kind: shape.kind,
         swing,
         scale,
         aim_offset: 0.0,
@@ -415,7 +494,9 @@ pub fn plan_throw_seed(
     })
 }
 
-/// Plans a throw of the held ball into `cup`.
+/// Plans a throw of the held ball into `cup`: with the arm's swing, or if
+/// that cannot reach it, with the swing over every joint. Out of reach of
+/// both, the error gives the long swing's numbers.
 pub fn plan_throw(
     runner: &Runner,
     twin: &mut Twin,
@@ -424,6 +505,25 @@ pub fn plan_throw(
     cfg: &ThrowConfig,
 ) -> Result<ThrowPlan> {
     check_cup(cup, belief.cups.len())?;
+    let mut out_of_reach = None;
+    for shape in SwingShape::all(cfg, &runner.limits) {
+        match plan_with(runner, twin, cup, belief, cfg, &shape) {
+            Err(e @ Error::OutOfReach { .. }) => out_of_reach = Some(e),
+            other => return other,
+        }
+    }
+    Err(out_of_reach.unwrap_or(Error::NoThrow { cup }))
+}
+
+/// [`plan_throw`] with one swing shape.
+fn plan_with(
+    runner: &Runner,
+    twin: &mut Twin,
+    cup: usize,
+    belief: &Belief,
+    cfg: &ThrowConfig,
+    shape: &SwingShape,
+) -> Result<ThrowPlan> {
     let kind = twin.scene().ball_kind;
     let rim = belief.cups[cup];
     let flight = knowledge::flight_model(kind);
@@ -433,7 +533,7 @@ pub fn plan_throw(
     let lateral = Vector3::new(-dir.y, dir.x, 0.0);
     // Range along the throw direction for a swing, in the flight model.
     let model_range = |scale: f64| -> Result<Option<f64>> {
-        let swing = swing_for(&rim, scale, 0.0, &runner.hold, cfg, &limits, dt)?;
+        let swing = swing_for(&rim, scale, 0.0, shape, cfg, &limits, dt)?;
         let s = nominal_release(&swing, belief);
         Ok(flight
             .cross_descending(&s, rim.z, dt, 3.0)
@@ -443,7 +543,7 @@ pub fn plan_throw(
     let (mut lo, mut hi) = (0.3, 1.0);
     let top = model_range(hi)?.ok_or(Error::NoThrow { cup })?;
     if top < 0.0 {
-        let swing = swing_for(&rim, 1.0, 0.0, &runner.hold, cfg, &limits, dt)?;
+        let swing = swing_for(&rim, 1.0, 0.0, shape, cfg, &limits, dt)?;
         let fastest = nominal_release(&swing, belief);
         return Err(Error::OutOfReach {
             cup,
@@ -485,7 +585,7 @@ pub fn plan_throw(
         }
         if scale > 1.0 + 1e-9 {
             // The release speed is linear in the swing's scale.
-            let fastest = swing_for(&rim, 1.0, aim_offset, &runner.hold, cfg, &limits, dt)?;
+            let fastest = swing_for(&rim, 1.0, aim_offset, shape, cfg, &limits, dt)?;
             let available = nominal_release(&fastest, belief).vel.norm();
             return Err(Error::OutOfReach {
                 cup,
@@ -495,7 +595,7 @@ pub fn plan_throw(
                 short: None,
             });
         }
-        let swing = swing_for(&rim, scale, aim_offset, &runner.hold, cfg, &limits, dt)?;
+        let swing = swing_for(&rim, scale, aim_offset, shape, cfg, &limits, dt)?;
         rollouts += 1;
         let Some(c) = rollout(twin, runner, belief, &swing, cfg, rim.z)? else {
             scale *= 1.02;
@@ -517,10 +617,11 @@ pub fn plan_throw(
         aim_offset -= side / rim.xy().norm();
     }
     let (miss, scale, aim_offset) = best.ok_or(Error::NoThrow { cup })?;
-    let swing = swing_for(&rim, scale, aim_offset, &runner.hold, cfg, &limits, dt)?;
+    let swing = swing_for(&rim, scale, aim_offset, shape, cfg, &limits, dt)?;
     let s = nominal_release(&swing, belief);
     Ok(ThrowPlan {
         cup,
+        kind: shape.kind,
         swing,
         scale,
         aim_offset,
