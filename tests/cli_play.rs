@@ -158,6 +158,10 @@ fn sweep_shards_merge_into_one_summary() {
             );
             assert_eq!(l["ball"], "seed");
             assert_eq!(l["planner"], "model");
+            assert_eq!(
+                (l["table"].as_str(), l["rack"].as_str()),
+                (Some("seed"), Some("six"))
+            );
         }
         check_summary(&s, &lines);
         all.extend(lines);

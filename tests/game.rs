@@ -31,6 +31,15 @@ fn a_nominal_game_is_cleared_and_the_robot_sees_where_each_ball_went() {
         let (seen, truth) = (t.observed_landing.unwrap(), t.landing.unwrap());
         let error = (seen[0] - truth[0]).hypot(seen[1] - truth[1]);
         assert!(error < 0.005, "seen {seen:?}, truly {truth:?}");
+        // The target's rim, as the world had it (nominal: at its spot), is
+        // what the miss is measured from.
+        let (rim, spot) = (t.target_rim.unwrap(), Layout::default().spots()[t.target]);
+        assert!(
+            (rim[0] - spot[0]).hypot(rim[1] - spot[1]) < 1e-3,
+            "{rim:?} {spot:?}"
+        );
+        let miss = (truth[0] - rim[0]).hypot(truth[1] - rim[1]);
+        assert!((miss - t.miss_m.unwrap()).abs() < 1e-12);
     }
     // Every cup hit once: no throw went at a cup already taken.
     let mut targets: Vec<usize> = r
@@ -107,7 +116,14 @@ fn cli_game_prints_the_report_as_json() {
     let log = j["throw_log"].as_array().unwrap();
     assert_eq!(log.len(), 2);
     for t in log {
-        for key in ["target", "landed_cup", "miss_m", "observed_landing"] {
+        for key in [
+            "target",
+            "landed_cup",
+            "miss_m",
+            "observed_landing",
+            "landing",
+            "target_rim",
+        ] {
             assert!(t.get(key).is_some(), "{key} missing: {t}");
         }
     }

@@ -165,6 +165,11 @@ pub struct ThrowLine {
     pub observed_landing: Option<[f64; 2]>,
     /// Where it truly did (ground truth).
     pub landing: Option<[f64; 2]>,
+    /// The target's true rim centre (x, y) at the release: what `landing`
+    /// and `miss_m` are measured from, so a report can draw the landings
+    /// around the cup (null in lines written before it was recorded).
+    #[serde(default)]
+    pub target_rim: Option<[f64; 2]>,
 }
 
 /// The `beerpong game` report.
@@ -286,10 +291,10 @@ fn line(t: &ThrowRecord, outcomes: &[Outcome]) -> ThrowLine {
                 .abs()
                 .total_cmp(&(b.t - t.release_time).abs())
         });
+    let rim = o.and_then(|o| o.rims.get(t.target)).map(|r| [r.x, r.y]);
     let miss = o.and_then(|o| {
-        let rim = o.rims.get(t.target)?;
-        let c = o.crossing?;
-        Some((c[0] - rim.x).hypot(c[1] - rim.y))
+        let (rim, c) = (rim?, o.crossing?);
+        Some((c[0] - rim[0]).hypot(c[1] - rim[1]))
     });
     ThrowLine {
         target: t.target,
@@ -297,5 +302,6 @@ fn line(t: &ThrowRecord, outcomes: &[Outcome]) -> ThrowLine {
         miss_m: miss,
         observed_landing: t.observed,
         landing: o.and_then(|o| o.crossing),
+        target_rim: rim,
     }
 }

@@ -215,6 +215,7 @@ mod tests {
                 miss_m: Some(0.01),
                 observed_landing: None,
                 landing: None,
+                target_rim: None,
             })
             .collect();
         let n_hits = hits.iter().filter(|h| **h).count();

@@ -4,7 +4,7 @@
 use crate::brain::throw::Planner;
 use crate::error::{Error, Result};
 use crate::harness::play::{self, PlayReport};
-use crate::layout::Layout;
+use crate::layout::{Layout, Rack, Table};
 use crate::plant::{BallKind, SEED_RACK_CUPS};
 use crate::world::World;
 use crate::world::uncertainty::{WorldDraw, WorldSpec};
@@ -22,6 +22,13 @@ pub struct EpisodeLine {
     pub ball: BallKind,
     #[serde(default)]
     pub planner: Planner,
+    /// The table and rack it was played on (absent in lines written before
+    /// they were recorded), so that a report can group episodes with the
+    /// games of the same setup.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub table: Option<Table>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rack: Option<Rack>,
     pub hit: Option<bool>,
     pub landed_cup: Option<usize>,
     pub miss_m: Option<f64>,
@@ -36,13 +43,15 @@ pub struct EpisodeLine {
 }
 
 impl EpisodeLine {
-    fn from_report(index: usize, r: &PlayReport) -> EpisodeLine {
+    fn from_report(index: usize, layout: Layout, r: &PlayReport) -> EpisodeLine {
         EpisodeLine {
             index,
             seed: r.seed,
             target: r.target,
             ball: r.ball,
             planner: r.planner,
+            table: Some(layout.table),
+            rack: Some(layout.rack),
             hit: Some(r.hit),
             landed_cup: r.landed_cup,
             miss_m: Some(r.miss_m),
@@ -243,13 +252,15 @@ pub fn run(
                         };
                         let (seed, target) = episode_seed(seed_base, index, world.truth().ids.cups.len());
                         let line = match play::play(&mut world, brain.as_mut(), planner, seed, target, None) {
-                            Ok(r) => EpisodeLine::from_report(index, &r),
+                            Ok(r) => EpisodeLine::from_report(index, layout, &r),
                             Err(e) => EpisodeLine {
                                 index,
                                 seed,
                                 target,
                                 ball,
                                 planner,
+                                table: Some(layout.table),
+                                rack: Some(layout.rack),
                                 hit: None,
                                 landed_cup: None,
                                 miss_m: None,
@@ -417,6 +428,8 @@ mod tests {
             target: index % SEED_RACK_CUPS,
             ball: BallKind::Seed,
             planner: Planner::Model,
+            table: None,
+            rack: None,
             hit: Some(hit),
             landed_cup: hit.then_some(index % SEED_RACK_CUPS),
             miss_m: Some(0.01),
