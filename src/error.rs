@@ -231,6 +231,11 @@ pub enum Error {
         message: String,
     },
 
+    /// Input files with nothing in them to report on (no game or episode
+    /// line in any).
+    #[error("no game or episode lines in {}", paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "))]
+    EmptyInput { paths: Vec<PathBuf> },
+
     /// An output file that could not be written, or an external program
     /// (ffmpeg) that failed on it.
     #[error("cannot write {}: {reason}", path.display())]

@@ -10,6 +10,7 @@ mod game;
 mod model;
 mod pick;
 mod play;
+mod report;
 mod sensitivity;
 mod sweep;
 mod vision;
@@ -56,6 +57,10 @@ enum Command {
     Sensitivity(sensitivity::SensitivityArgs),
     /// Merge the JSON lines of sweeps (e.g. all shards) into one summary.
     Summarize(sweep::SummarizeArgs),
+    /// An HTML page (index.html in --out, figures inline) of sweeps' JSON
+    /// lines: landings around the targets, hit rates per cup and by throw,
+    /// throws to clear; the planners side by side.
+    Report(report::ReportArgs),
     /// Pick success over many seeds.
     PickEval(pick::PickEvalArgs),
     /// Detector accuracy over many seeds: found, false positives, error percentiles.
@@ -100,6 +105,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Game(a) => game::game(a),
         Command::Sweep(a) => sweep::sweep(a),
         Command::Summarize(a) => sweep::summarize(a),
+        Command::Report(a) => report::report(a),
         Command::Sensitivity(a) => sensitivity::sensitivity(a),
         Command::PickEval(a) => pick::pick_eval(a),
         Command::DetectEval(a) => vision::detect_eval(a),

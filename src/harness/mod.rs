@@ -11,6 +11,7 @@ pub mod info;
 pub mod pick;
 pub mod play;
 pub mod plot;
+pub mod report;
 pub mod sensitivity;
 pub mod sweep;
 pub mod video;

@@ -11,7 +11,8 @@ use std::path::Path;
 /// Font for labels (Debian's fonts-dejavu-core); without it the plot has none.
 const FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
-fn register_font() -> bool {
+/// Registers the labels' font once for every plot; false if it is missing.
+pub(crate) fn register_font() -> bool {
     static DONE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     *DONE.get_or_init(|| {
         let Ok(bytes) = std::fs::read(FONT) else {
@@ -23,7 +24,7 @@ fn register_font() -> bool {
 }
 
 /// Plotters' errors carry no path: name the file being drawn.
-fn output_error(path: &Path, e: impl std::fmt::Display) -> Error {
+pub(crate) fn output_error(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Output {
         path: path.to_path_buf(),
         reason: format!("plot: {e}"),
