@@ -131,7 +131,7 @@ fn figure_rows(path: &Path, setup: Setup, groups: &[&Group], stats: &[Stats]) ->
     };
     add(
         "Where the balls came down around their target (top view, the rim to scale)",
-        each(&|g, _| scatter_cell(path, setup, g, scale.half_m))?,
+        each(&|g, _| scatter_cell(path, setup, g))?,
     );
     add(
         "The same landings around each target of the rack (top view, the cups to scale)",
@@ -222,8 +222,6 @@ fn row(title: &str, groups: &[&Group], cells: Vec<Cell>) -> String {
 
 /// The axes planners side by side share.
 struct Scale {
-    /// The scatter's half width along the table (m).
-    half_m: f64,
     cups: usize,
     episode_cups: usize,
     throws: usize,
@@ -234,16 +232,6 @@ struct Scale {
 
 impl Scale {
     fn of(setup: Setup, groups: &[&Group], stats: &[Stats]) -> Scale {
-        let rim = setup.table.map_or(0.04, |t| t.cup().rim_radius);
-        let mut reach: Vec<f64> = groups
-            .iter()
-            .flat_map(|g| data::offsets(g))
-            .map(|o| o.dx.abs().max(o.dy.abs()))
-            .collect();
-        reach.sort_by(f64::total_cmp);
-        // Most landings in view, the rim not lost in a few wild ones.
-        let p90 = reach.get((reach.len() * 9 / 10).min(reach.len().saturating_sub(1)));
-        let half_m = p90.map_or(3.0 * rim, |m| 1.3 * m).clamp(2.5 * rim, 0.2);
         let cleared: Vec<usize> = groups
             .iter()
             .flat_map(|g| g.reports().filter_map(|r| r.throws_to_clear))
@@ -263,7 +251,6 @@ impl Scale {
             .max()
             .unwrap_or(1);
         Scale {
-            half_m,
             cups: stats.iter().map(|s| s.game_per_cup.len()).max().unwrap_or(0),
             episode_cups: stats.iter().map(|s| s.episode_per_cup.len()).max().unwrap_or(0),
             throws: stats.iter().map(|s| s.by_throw.len()).max().unwrap_or(0),
@@ -273,7 +260,9 @@ impl Scale {
     }
 }
 
-fn scatter_cell(path: &Path, setup: Setup, g: &Group, half: f64) -> Result<Cell> {
+/// The close view: the same scale for every report of a table (3.5 rim
+/// radii each way), so that spreads compare at a glance.
+fn scatter_cell(path: &Path, setup: Setup, g: &Group) -> Result<Cell> {
     let Some(table) = setup.table else {
         return Ok(None);
     };
@@ -284,11 +273,12 @@ fn scatter_cell(path: &Path, setup: Setup, g: &Group, half: f64) -> Result<Cell>
     let cup = table.cup();
     let view = plots::TopView {
         centre: [0.0, 0.0],
-        half,
+        half: 3.5 * cup.rim_radius,
         circles: vec![
             ([0.0, 0.0], cup.rim_radius, RIM),
             ([0.0, 0.0], cup.inner_rim_radius(), INNER_RIM),
         ],
+        table: None,
         mm: true,
         x_desc: "along the table from the target's rim centre (mm)",
         y_desc: "across (mm)",
@@ -297,11 +287,20 @@ fn scatter_cell(path: &Path, setup: Setup, g: &Group, half: f64) -> Result<Cell>
     let throws: usize = g.reports().map(|r| r.throw_log.len()).sum();
     let caption = format!(
         "{} of {throws} throws' landings (where the ball came down through the rims' height) relative to the target's true rim centre; \
-         red: the rim, {:.0} mm across, pink: its inner edge; hollow: beyond the frame, drawn at its edge",
+         red: the rim, {:.0} mm across, pink: its inner edge{}",
         offsets.len(),
-        2e3 * cup.rim_radius
+        2e3 * cup.rim_radius,
+        beyond(fig.outside)
     );
     Ok(Some((fig, caption)))
+}
+
+/// The caption's note of landings beyond a top view's frame.
+fn beyond(outside: usize) -> String {
+    match outside {
+        0 => String::new(),
+        n => format!("; {n} beyond the frame, drawn hollow at its edge"),
+    }
 }
 
 const RIM: plotters::style::RGBColor = plotters::style::RGBColor(200, 40, 40);
@@ -328,23 +327,26 @@ fn rack_cell(path: &Path, setup: Setup, g: &Group) -> Result<Cell> {
     if points.is_empty() {
         return Ok(None);
     }
-    let cup = layout.table.cup();
+    let (cup, t) = (layout.table.cup(), layout.table.spec());
     let (xs, ys) = (spots.iter().map(|s| s[0]), spots.iter().map(|s| s[1]));
     let (x0, x1) = (xs.clone().fold(f64::MAX, f64::min), xs.fold(f64::MIN, f64::max));
     let (y0, y1) = (ys.clone().fold(f64::MAX, f64::min), ys.fold(f64::MIN, f64::max));
     let view = plots::TopView {
         centre: [0.5 * (x0 + x1), 0.5 * (y0 + y1)],
-        half: 0.5 * (x1 - x0).max(y1 - y0) + cup.rim_radius + 0.08,
+        half: 0.5 * (x1 - x0).max(y1 - y0) + cup.rim_radius + 0.12,
         circles: spots.iter().map(|&s| (s, cup.rim_radius, RIM)).collect(),
+        table: Some([t.near_end, t.far_end(), -0.5 * t.width, 0.5 * t.width]),
         mm: false,
         x_desc: "x, along the table from the robot (m)",
         y_desc: "y (m)",
     };
     let fig = plots::top_view(path, &view, &points)?;
     let caption = format!(
-        "the {} rack's rims at their nominal spots, {:.0} mm across; each landing at its target's spot plus its offset from that cup's true rim centre",
+        "the {} rack's rims at their nominal spots, {:.0} mm across, and the table's edge (brown); \
+         each landing at its target's spot plus its offset from that cup's true rim centre{}",
         layout.rack.name(),
-        2e3 * cup.rim_radius
+        2e3 * cup.rim_radius,
+        beyond(fig.outside)
     );
     Ok(Some((fig, caption)))
 }

@@ -21,6 +21,8 @@ pub struct Figure {
     pub png: Vec<u8>,
     pub width: u32,
     pub height: u32,
+    /// A top view's landings beyond its frame (drawn hollow at the edge).
+    pub outside: usize,
 }
 
 type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
@@ -56,6 +58,7 @@ fn render(path: &Path, size: (u32, u32), draw: impl FnOnce(&Area, bool) -> Resul
         png,
         width: size.0,
         height: size.1,
+        outside: 0,
     })
 }
 
@@ -69,6 +72,8 @@ pub struct TopView {
     pub half: f64,
     /// Centre, radius (m) and colour of each circle.
     pub circles: Vec<([f64; 2], f64, RGBColor)>,
+    /// The table's top (x from, to; y from, to; m), drawn as its edges.
+    pub table: Option<[f64; 4]>,
     /// Axis labels in millimetres (a close view) or metres.
     pub mm: bool,
     pub x_desc: &'static str,
@@ -78,7 +83,8 @@ pub struct TopView {
 /// The landings (`dx`, `dy`: where they are in the view's frame, m) in
 /// `view`; one beyond its frame is drawn hollow at the edge.
 pub fn top_view(path: &Path, view: &TopView, points: &[Offset]) -> Result<Figure> {
-    render(path, SCATTER, |root, labels| {
+    let mut outside = 0;
+    let mut fig = render(path, SCATTER, |root, labels| {
         let err = |e| output_error(path, e);
         let u = if view.mm { 1e3 } else { 1.0 };
         let (cx, cy) = (u * view.centre[0], u * view.centre[1]);
@@ -87,6 +93,13 @@ pub fn top_view(path: &Path, view: &TopView, points: &[Offset]) -> Result<Figure
             .build_cartesian_2d(cx - hx..cx + hx, cy - hy..cy + hy)
             .map_err(err)?;
         mesh(&mut chart, path, labels, view)?;
+        if let Some(table) = view.table {
+            let brown = RGBColor(140, 90, 40).stroke_width(2);
+            let edges = table_edges(table.map(|v| u * v), [cx - hx, cx + hx, cy - hy, cy + hy]);
+            chart
+                .draw_series(edges.into_iter().map(|e| PathElement::new(e, brown)))
+                .map_err(err)?;
+        }
         for &(c, r, colour) in &view.circles {
             let pts = circle(u * r)
                 .into_iter()
@@ -105,6 +118,7 @@ pub fn top_view(path: &Path, view: &TopView, points: &[Offset]) -> Result<Figure
                 .draw_series(pts.iter().map(|o| {
                     let (x, y) = (u * o.dx, u * o.dy);
                     let inside = (x - cx).abs() <= hx && (y - cy).abs() <= hy;
+                    outside += usize::from(!inside);
                     let style = if inside { c.filled() } else { c.stroke_width(1) };
                     let at = (x.clamp(cx - hx, cx + hx), y.clamp(cy - hy, cy + hy));
                     Circle::new(at, 4, style)
@@ -120,7 +134,26 @@ pub fn top_view(path: &Path, view: &TopView, points: &[Offset]) -> Result<Figure
             legend(&mut chart, path)?;
         }
         Ok(())
-    })
+    })?;
+    fig.outside = outside;
+    Ok(fig)
+}
+
+/// The edges of the table `[x0, x1, y0, y1]` that lie in the view (same
+/// form), cut to it: plotters would pull the others onto the frame.
+fn table_edges(t: [f64; 4], v: [f64; 4]) -> Vec<Vec<(f64, f64)>> {
+    let within = |a: f64, lo: f64, hi: f64| (lo..=hi).contains(&a);
+    let (ys, xs) = ((t[2].max(v[2]), t[3].min(v[3])), (t[0].max(v[0]), t[1].min(v[1])));
+    let across = [t[0], t[1]]
+        .into_iter()
+        .filter(|&x| within(x, v[0], v[1]) && ys.0 < ys.1);
+    let along = [t[2], t[3]]
+        .into_iter()
+        .filter(|&y| within(y, v[2], v[3]) && xs.0 < xs.1);
+    across
+        .map(|x| vec![(x, ys.0), (x, ys.1)])
+        .chain(along.map(|y| vec![(xs.0, y), (xs.1, y)]))
+        .collect()
 }
 
 /// The plotting area's height over its width in the top view's layout.
@@ -158,7 +191,7 @@ type Chart<'a> = ChartContext<
 
 /// A top view's grid and axes.
 fn mesh(chart: &mut Chart, path: &Path, labels: bool, view: &TopView) -> Result<()> {
-    let metres = |v: &f64| format!("{v:.2}");
+    let metres = |v: &f64| format!("{:.2}", (v * 100.0).round() / 100.0 + 0.0);
     let format: &dyn Fn(&f64) -> String = if view.mm { &whole } else { &metres };
     let mut mesh = chart.configure_mesh();
     mesh.light_line_style(RGBColor(238, 238, 238)).max_light_lines(1);
@@ -291,10 +324,36 @@ pub fn throws_to_clear(
     })
 }
 
+/// A whole number; never "-0".
 fn whole(v: &f64) -> String {
-    format!("{v:.0}")
+    format!("{:.0}", v.round() + 0.0)
 }
 
 fn percent(v: &f64) -> String {
     format!("{:.0} %", 100.0 * v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_the_table_edges_in_view_are_drawn_cut_to_it() {
+        // The seed table from a view of its far end: the far edge alone.
+        let edges = table_edges([-0.1, 1.73, -0.445, 0.445], [1.3, 1.8, -0.25, 0.25]);
+        assert_eq!(edges, vec![vec![(1.73, -0.25), (1.73, 0.25)]]);
+        // A view of the whole table: all four, as they are.
+        assert_eq!(
+            table_edges([0.0, 1.0, -0.5, 0.5], [-1.0, 2.0, -1.0, 1.0]).len(),
+            4
+        );
+        assert!(table_edges([0.0, 1.0, -0.5, 0.5], [2.0, 3.0, -1.0, 1.0]).is_empty());
+    }
+
+    #[test]
+    fn axis_labels_never_read_minus_zero() {
+        assert_eq!(whole(&-0.2), "0");
+        assert_eq!(whole(&-50.0), "-50");
+        assert_eq!(percent(&0.5), "50 %");
+    }
 }
