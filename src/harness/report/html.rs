@@ -139,31 +139,11 @@ fn figure_rows(path: &Path, setup: Setup, groups: &[&Group], stats: &[Stats]) ->
     );
     add(
         "Game throws: hit rate per target cup",
-        each(&|g, st| {
-            rate_cell(
-                path,
-                g,
-                &st.game_per_cup,
-                st.games.is_some(),
-                0,
-                scale.cups,
-                "target cup",
-            )
-        })?,
+        each(&|g, st| rate_cell(path, g, &st.game_per_cup, 0, scale.cups, "target cup"))?,
     );
     add(
         "Game throws: hit rate by throw index",
-        each(&|g, st| {
-            rate_cell(
-                path,
-                g,
-                &st.by_throw,
-                st.games.is_some(),
-                1,
-                scale.throws,
-                "throw of the game",
-            )
-        })?,
+        each(&|g, st| rate_cell(path, g, &st.by_throw, 1, scale.throws, "throw of the game"))?,
     );
     add(
         "Throws to clear the rack",
@@ -171,18 +151,7 @@ fn figure_rows(path: &Path, setup: Setup, groups: &[&Group], stats: &[Stats]) ->
     );
     add(
         "Episodes (first throws): hit rate per target cup",
-        each(&|g, st| {
-            let cups = scale.episode_cups;
-            rate_cell(
-                path,
-                g,
-                &st.episode_per_cup,
-                st.episodes.is_some(),
-                0,
-                cups,
-                "target cup",
-            )
-        })?,
+        each(&|g, st| rate_cell(path, g, &st.episode_per_cup, 0, scale.episode_cups, "target cup"))?,
     );
     Ok(rows)
 }
@@ -351,16 +320,16 @@ fn rack_cell(path: &Path, setup: Setup, g: &Group) -> Result<Cell> {
     Ok(Some((fig, caption)))
 }
 
+/// Hit rates as bars; none where no throw was made (no such lines).
 fn rate_cell(
     path: &Path,
     g: &Group,
     rates: &[Rate],
-    has: bool,
     first: usize,
     slots: usize,
     x_desc: &str,
 ) -> Result<Cell> {
-    if !has || rates.iter().all(|r| r.n == 0) {
+    if rates.iter().all(|r| r.n == 0) {
         return Ok(None);
     }
     let fig = plots::rates(path, rates, first, slots, x_desc, plots::colour(g.planner))?;
