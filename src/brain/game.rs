@@ -50,6 +50,22 @@ pub fn rank_targets(cups: &[Vector3<f64>], left: &[bool], rim_radius: f64) -> Ve
     ranked
 }
 
+/// Misses in a row at one cup after which it goes to the back of the
+/// ranking: a cup missed twice running is one whose flight the robot's
+/// learning does not yet capture (its observation of the landing may be
+/// off there), so it throws at the others first and learns from them.
+pub const STUCK_AFTER: usize = 2;
+
+/// `ranked` with the cups missed [`STUCK_AFTER`] times in a row or more
+/// moved to the end, the order kept otherwise.
+pub fn defer_stuck(ranked: &[usize], misses_in_a_row: &[usize]) -> Vec<usize> {
+    let stuck = |k: &usize| misses_in_a_row.get(*k).is_some_and(|&m| m >= STUCK_AFTER);
+    let (mut later, fresh): (Vec<usize>, Vec<usize>) = ranked.iter().partition(|k| stuck(k));
+    let mut order = fresh;
+    order.append(&mut later);
+    order
+}
+
 /// What the robot learned from its throws: the mean error of where the
 /// ball passed the rim's height against where it aimed, along the throw
 /// and across it, each per metre of throw (drag the robot does not know
@@ -211,6 +227,13 @@ mod tests {
             "the apex and cup 1 have one neighbour each; the apex is nearer"
         );
         assert_eq!(choose_target(&cups, &[false; 6], 0.04), None);
+    }
+
+    #[test]
+    fn a_cup_missed_twice_running_waits_until_the_others_are_thrown_at() {
+        assert_eq!(defer_stuck(&[4, 1, 2, 0], &[0, 2, 1, 0, 3]), vec![2, 0, 4, 1]);
+        assert_eq!(defer_stuck(&[3], &[0, 0, 0, 5]), vec![3]);
+        assert_eq!(defer_stuck(&[2, 1], &[]), vec![2, 1]);
     }
 
     #[test]

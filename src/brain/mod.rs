@@ -250,11 +250,20 @@ impl<T: ThrowPlanner> Player<T> {
         let camera = self.prepare(runner, log)?;
         let mut told: Option<Vec<Vector3<f64>>> = None;
         let mut misses_in_a_row = 0;
+        // Throws in a row at each cup that left it standing.
+        let mut missed_at: Vec<usize> = Vec::new();
         while log.throws.len() < max_throws {
             let (frame, cups, left) = self.look_at_table(runner, &camera, told.as_deref())?;
             // A rack it was not told about is numbered as first seen.
             told.get_or_insert_with(|| cups.clone());
+            missed_at.resize(cups.len(), 0);
+            if let Some(last) = log.throws.last().map(|t| t.target)
+                && last < cups.len()
+            {
+                missed_at[last] = if left[last] { missed_at[last] + 1 } else { 0 };
+            }
             let ranked = game::rank_targets(&cups, &left, self.knowledge.cup.rim_radius);
+            let ranked = game::defer_stuck(&ranked, &missed_at);
             if ranked.is_empty() {
                 log.cleared = true;
                 break;
