@@ -59,6 +59,30 @@ impl std::fmt::Display for Unreachable {
     }
 }
 
+/// Why a re-rack at a count of cups is not allowed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RerackProblem {
+    /// The rules have no compact formation for that many cups.
+    NoFormation,
+    /// Not fewer than the rack's `cups`: it would re-rack a full rack.
+    NotFewer { cups: usize },
+    /// The count is named twice.
+    Repeated,
+}
+
+impl std::fmt::Display for RerackProblem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RerackProblem::NoFormation => {
+                let counts = crate::layout::FORMATION_COUNTS.map(|c| c.to_string());
+                write!(f, "the rules have formations for {} cups", counts.join(", "))
+            }
+            RerackProblem::NotFewer { cups } => write!(f, "the rack has {cups} cups; a re-rack needs fewer"),
+            RerackProblem::Repeated => write!(f, "the count is given twice"),
+        }
+    }
+}
+
 /// Everything that can go wrong in beerpong, from loading a model to a throw.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
@@ -206,6 +230,10 @@ pub enum Error {
         /// How far short the fastest allowed swing lands, where known.
         short: Option<f64>,
     },
+
+    /// A re-rack the rules do not allow (`--rerack`).
+    #[error("cannot re-rack at {count} cups left: {reason}")]
+    Rerack { count: usize, reason: RerackProblem },
 
     /// The throw planner found no swing that brings the ball down to the rim.
     #[error("no throw at cup {cup} comes down to the rim")]

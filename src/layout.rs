@@ -212,17 +212,58 @@ const SEED_SIX: [[f64; 2]; 6] = [
 /// the back row `BACK_ROW_GAP` from the far edge; numbered from the apex,
 /// row by row, from −y to +y.
 fn triangle(table: Table, rows: usize) -> Vec<[f64; 2]> {
+    let sizes: Vec<usize> = (1..=rows).collect();
+    compact(table, &sizes)
+}
+
+/// Rows of `sizes` cups (front to back), each centred on the table's long
+/// axis, rims touching: a row one cup wider or narrower than the next sits
+/// in its gaps (√3/2 of a rim diameter behind), a row as wide one rim
+/// diameter behind; the back row `BACK_ROW_GAP` from the far edge.
+/// Numbered from the front, row by row, from −y to +y.
+fn compact(table: Table, sizes: &[usize]) -> Vec<[f64; 2]> {
     let (t, c) = (table.spec(), table.cup());
     let d = 2.0 * c.rim_radius;
     let back = t.far_end() - BACK_ROW_GAP - c.rim_radius;
     let row_step = d * 3f64.sqrt() / 2.0;
-    (0..rows)
+    // Counted from the back, in steps of each kind, so that a triangle's
+    // rows lie where `back - k row_step` puts them.
+    let behind = |r: usize| {
+        let nested = sizes[r..].windows(2).filter(|w| w[0] != w[1]).count();
+        (
+            nested as f64 * row_step,
+            (sizes.len() - 1 - r - nested) as f64 * d,
+        )
+    };
+    (0..sizes.len())
         .flat_map(|r| {
-            let x = back - (rows - 1 - r) as f64 * row_step;
-            (0..=r).map(move |i| [round6(x), round6((i as f64 - r as f64 / 2.0) * d)])
+            let (nested, aligned) = behind(r);
+            let x = back - nested - aligned;
+            let n = sizes[r];
+            (0..n).map(move |i| [round6(x), round6((i as f64 - (n - 1) as f64 / 2.0) * d)])
         })
         .collect()
 }
+
+/// The compact formation the league's re-rack rules put `count` cups in on
+/// `table`, as `compact` lays it out: 6 a 3-2-1 triangle, 4 a diamond
+/// (1-2-1), 3 a 2-1 triangle, 2 a line (one behind the other), 1 a cup at
+/// the back row's centre; apex towards the shooter. `None`: the rules have
+/// no formation for that many.
+pub fn formation(table: Table, count: usize) -> Option<Vec<[f64; 2]>> {
+    let sizes: &[usize] = match count {
+        6 => &[1, 2, 3],
+        4 => &[1, 2, 1],
+        3 => &[1, 2],
+        2 => &[1, 1],
+        1 => &[1],
+        _ => return None,
+    };
+    Some(compact(table, sizes))
+}
+
+/// The counts [`formation`] has a formation for.
+pub const FORMATION_COUNTS: [usize; 5] = [1, 2, 3, 4, 6];
 
 /// To the micrometre: rack spots that read well in the MJCF.
 fn round6(v: f64) -> f64 {
@@ -264,6 +305,46 @@ mod tests {
         assert!(s[0][0] < s[1][0]);
         // Rims touching: neighbours one rim diameter apart.
         assert!(((s[1][0] - s[0][0]).hypot(s[1][1] - s[0][1]) - 0.094).abs() < 3e-6);
+    }
+
+    #[test]
+    fn re_rack_formations_are_compact_centred_and_at_the_back() {
+        for table in [Table::Seed, Table::Regulation] {
+            let (c, far) = (table.cup(), table.spec().far_end());
+            let d = 2.0 * c.rim_radius;
+            for count in FORMATION_COUNTS {
+                let f = formation(table, count).unwrap();
+                assert_eq!(f.len(), count);
+                let back = f.iter().map(|p| p[0]).fold(f64::MIN, f64::max);
+                assert!(
+                    (back + c.rim_radius - (far - BACK_ROW_GAP)).abs() < 1e-6,
+                    "{count}"
+                );
+                assert!(f.iter().map(|p| p[1]).sum::<f64>().abs() < 1e-6, "centred: {f:?}");
+                // The apex: alone in front, on the axis.
+                assert_eq!(f[0][1], 0.0);
+                assert!(f[1..].iter().all(|p| p[0] > f[0][0]), "{f:?}");
+                // Rims touching: none overlap, each touches a neighbour.
+                for (i, a) in f.iter().enumerate() {
+                    let gaps = f.iter().enumerate().filter(|(j, _)| *j != i);
+                    let nearest = gaps
+                        .map(|(_, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
+                        .fold(f64::MAX, f64::min);
+                    assert!(
+                        count == 1 || (nearest - d).abs() < 3e-6,
+                        "{count}: {a:?} {nearest}"
+                    );
+                }
+            }
+            assert_eq!(formation(table, 6).unwrap(), triangle(table, 3));
+            let diamond = formation(table, 4).unwrap();
+            assert_eq!((diamond[0][1], diamond[3][1]), (0.0, 0.0));
+            let line = formation(table, 2).unwrap();
+            assert!((line[1][0] - line[0][0] - d).abs() < 3e-6 && line[1][1] == 0.0);
+            for none in [0, 5, 7, 10] {
+                assert!(formation(table, none).is_none(), "{none}");
+            }
+        }
     }
 
     #[test]

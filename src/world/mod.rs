@@ -13,6 +13,7 @@
 
 mod ball_boy;
 pub mod placement;
+pub mod rerack;
 pub mod scoring;
 pub mod sensor_noise;
 pub mod uncertainty;

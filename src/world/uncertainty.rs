@@ -251,12 +251,8 @@ impl WorldConfig {
         let servo_gain_scale = std::array::from_fn(|_| u(self.servo_gain_scale));
         let cup_offsets_m = (0..cups)
             .map(|_| {
-                // Uniform over the disc: radius ∝ √u.
-                let (r, a) = (
-                    self.cup_jitter_m * u([0.0, 1.0]).sqrt(),
-                    u([0.0, std::f64::consts::TAU]),
-                );
-                [r * a.cos(), r * a.sin()]
+                let (a, b) = (u([0.0, 1.0]), u([0.0, 1.0]));
+                disc_point(self.cup_jitter_m, a, b)
             })
             .collect();
         // Drawn after the first draws, which keep their numbers.
@@ -301,6 +297,36 @@ impl WorldConfig {
             encoder: self.encoder,
         }
     }
+}
+
+/// A point uniform over the disc of `radius` about the origin from two
+/// uniform numbers in [0, 1): radius ∝ √a, angle 2π b.
+fn disc_point(radius: f64, a: f64, b: f64) -> [f64; 2] {
+    let (r, angle) = (radius * a.sqrt(), std::f64::consts::TAU * b);
+    [r * angle.cos(), r * angle.sin()]
+}
+
+/// ChaCha8 stream of the re-racks' cup jitter.
+const RERACK_STREAM: u64 = 0x0077_00c5;
+
+/// The cup jitter of re-rack `index` of episode `seed` for `cups` cups
+/// (x, y per cup, m): each cup uniformly within `cup_jitter_m` of its
+/// formation spot, as the draw places a rack's cups; none in the nominal
+/// world, or where the cups' placement is not the source isolated.
+pub fn rerack_jitter(spec: &WorldSpec, seed: u64, index: u64, cups: usize) -> Vec<[f64; 2]> {
+    let radius = match spec {
+        WorldSpec::Drawn(c) => c.cup_jitter_m,
+        WorldSpec::Isolated(c, Source::Cups) => c.cup_jitter_m,
+        WorldSpec::Nominal | WorldSpec::Isolated(..) => 0.0,
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    rng.set_stream(RERACK_STREAM);
+    (0..cups)
+        .map(|_| {
+            let (a, b) = (rng.random::<f64>(), rng.random::<f64>());
+            disc_point(radius, a, b)
+        })
+        .collect()
 }
 
 /// The damping ratio ζ of a linear spring-damper contact whose coefficient
@@ -529,18 +555,43 @@ pub fn apply(scene: &mut Scene, draw: &WorldDraw) -> Result<()> {
 /// Moves every cup (its walls, bottom, liquid and sites) by `offsets[k]`
 /// (x, y) from its place in the model; a cup without an offset goes back.
 pub fn move_cups(scene: &mut Scene, offsets: &[[f64; 2]]) -> Result<()> {
+    set_cups(scene, |_| true, |k| offsets.get(k).copied().unwrap_or([0.0; 2]))
+}
+
+/// Puts the geoms and sites of the cups that `which` admits at their places
+/// in the model moved by `shift(k)` (x, y).
+fn set_cups(
+    scene: &mut Scene,
+    which: impl Fn(usize) -> bool,
+    shift: impl Fn(usize) -> [f64; 2],
+) -> Result<()> {
     let n = scene.nominal.clone();
     let mut values = scene.sim.model_values();
-    let shift = |k: usize| offsets.get(k).copied().unwrap_or([0.0; 2]);
-    for &(k, g, p) in &n.cup_geoms {
+    for &(k, g, p) in n.cup_geoms.iter().filter(|g| which(g.0)) {
         let d = shift(k);
         values.set_geom_offset(g, [p[0] + d[0], p[1] + d[1], p[2]])?;
     }
-    for &(k, s, p) in &n.cup_sites {
+    for &(k, s, p) in n.cup_sites.iter().filter(|s| which(s.0)) {
         let d = shift(k);
         values.set_site_offset(s, [p[0] + d[0], p[1] + d[1], p[2]])?;
     }
     Ok(())
+}
+
+/// Stands cup `k` (every geom and site of it) on the table with its rim
+/// centre at `rim` (x, y): moved from its place in the model by the
+/// difference, at the model's height (a cup taken away comes back).
+pub fn place_cup(scene: &mut Scene, k: usize, rim: [f64; 2]) -> Result<()> {
+    let rim_site = scene.ids.cups.get(k).map(|c| c.rim);
+    let Some(&(_, _, p)) = scene.nominal.cup_sites.iter().find(|s| Some(s.1) == rim_site) else {
+        return Err(Error::IndexOutOfRange {
+            kind: "cup",
+            index: k,
+            count: scene.ids.cups.len(),
+        });
+    };
+    let d = [rim[0] - p[0], rim[1] - p[1]];
+    set_cups(scene, |j| j == k, |_| d)
 }
 
 /// Moves cup `k` (every geom and site of it) `dz` (m) down from where it
