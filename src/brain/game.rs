@@ -13,7 +13,8 @@ use serde::Serialize;
 /// One throw of a game, as the robot saw it.
 #[derive(Debug, Clone, Serialize)]
 pub struct ThrowRecord {
-    /// The cup it aimed at (the rack's numbering).
+    /// The cup it aimed at: its name in the rack as the robot numbered it
+    /// (the told rack's numbering, or as seen since the last re-rack).
     pub target: usize,
     /// The rim centre it believed the cup had.
     pub rim: [f64; 3],
@@ -23,6 +24,15 @@ pub struct ThrowRecord {
     pub observed: Option<[f64; 2]>,
     /// Its clock at the planned release (s).
     pub release_time: f64,
+}
+
+/// A re-rack the robot saw: the rims as it named them afresh (the name is
+/// the index), from the shooter's side.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+pub struct RerackSeen {
+    /// The throws it had made when it saw the rack changed.
+    pub after_throws: usize,
+    pub rims: Vec<[f64; 3]>,
 }
 
 /// Target choice: of the cups left, the one with the most neighbours left

@@ -14,6 +14,7 @@ pub mod latency;
 pub mod limits;
 pub mod perception;
 pub mod pick;
+pub mod rack;
 pub mod reach;
 pub mod runner;
 pub mod throw;
@@ -26,10 +27,11 @@ use crate::brain::control::TrackingStats;
 use crate::brain::knowledge::{Knowledge, PARK_POSE};
 use crate::brain::perception::CameraFrame;
 use crate::brain::pick::{PickConfig, PickPlan};
+use crate::brain::rack::{RackMemory, RackView};
 use crate::brain::runner::Runner;
 use crate::brain::throw::{Belief, ModelPlanner, Planner, SeedPlanner, ThrowConfig, ThrowPlan, ThrowPlanner};
 use crate::brain::twin::Twin;
-use crate::brain::vision::{CupConfig, PinholeCamera};
+use crate::brain::vision::{CupConfig, DetectedCup, PinholeCamera};
 use crate::error::Result;
 use crate::io::{Body, Command, Observation};
 use crate::layout::Layout;
@@ -69,6 +71,8 @@ pub struct BrainLog {
     pub latency_ticks: Option<usize>,
     /// A game's throws, as the robot saw them, and what it learned.
     pub throws: Vec<game::ThrowRecord>,
+    /// The re-racks it saw (each time it named the rack afresh).
+    pub reracks_seen: Vec<game::RerackSeen>,
     pub residual: game::Residual,
     /// Whether it saw no cup left at its last look.
     pub cleared: bool,
@@ -106,6 +110,11 @@ impl<P: Policy> Brain for Reactive<P> {
 /// for that cup: half the rack's spacing would confuse neighbours; a cup is
 /// 8 cm across, so 15 cm admits a cup moved by more than its width.
 pub const RACK_SEARCH_RADIUS: f64 = 0.15;
+
+/// How far (in rim radii) a cup it has seen may seem to move from one look
+/// to the next and still be taken for itself: the detector scatters by
+/// millimetres, a re-rack moves a cup by centimetres.
+pub const TRACK_RADIUS_RIMS: f64 = 0.5;
 
 /// The beer-pong player: calibrates its camera, finds the cups and the
 /// balls, picks the nearest ball and throws it with planner `T`.
@@ -160,8 +169,7 @@ impl<T: ThrowPlanner> Player<T> {
     /// table and picks.
     fn calibrate_look_pick(&mut self, runner: &mut Runner, log: &mut BrainLog) -> Result<Belief> {
         let camera = self.prepare(runner, log)?;
-        let (belief, _) = self.look_and_pick(runner, &camera, None, log)?;
-        Ok(belief)
+        self.look_and_pick(runner, &camera, log)
     }
 
     /// Measures the command latency and calibrates the camera; returns the
@@ -185,36 +193,52 @@ impl<T: ThrowPlanner> Player<T> {
         &mut self,
         runner: &mut Runner,
         camera: &PinholeCamera,
-        told: Option<&[Vector3<f64>]>,
         log: &mut BrainLog,
-    ) -> Result<(Belief, Vec<bool>)> {
-        let (frame, cups, present) = self.look_at_table(runner, camera, told)?;
+    ) -> Result<Belief> {
+        let (frame, cups) = self.look_at_table(runner, camera)?;
         log.cups = Some(cups.clone());
-        Ok((self.pick_from(runner, &frame, cups, log)?, present))
+        self.pick_from(runner, &frame, cups, log)
     }
 
-    /// Parks and looks: the image, the cups (paired with `told`, or the
-    /// rack it was told, or as it sees them) and which of them it saw.
+    /// Parks and looks: the image and the cups (the rack it was told as
+    /// seen, or the rims it sees).
     fn look_at_table(
         &mut self,
         runner: &mut Runner,
         camera: &PinholeCamera,
-        told: Option<&[Vector3<f64>]>,
-    ) -> Result<(CameraFrame, Vec<Vector3<f64>>, Vec<bool>)> {
-        let k = &self.knowledge;
+    ) -> Result<(CameraFrame, Vec<Vector3<f64>>)> {
         runner.move_to(PARK_POSE, self.pick.speed_fraction)?;
+        let (frame, seen) = self.glance(runner, camera)?;
+        let told = &self.knowledge.rack;
+        let cups = if told.is_empty() {
+            crate::brain::perception::rack_as_seen(&seen)
+        } else {
+            crate::brain::perception::rack_present(told, &seen, RACK_SEARCH_RADIUS).0
+        };
+        Ok((frame, cups))
+    }
+
+    /// Parks and looks at the rack a game has left, against the one it
+    /// remembers ([`RackMemory::look`]: looking again before it believes
+    /// the rack changed).
+    fn look_at_rack(
+        &mut self,
+        runner: &mut Runner,
+        camera: &PinholeCamera,
+        rack: &mut RackMemory,
+    ) -> Result<(CameraFrame, RackView)> {
+        runner.move_to(PARK_POSE, self.pick.speed_fraction)?;
+        rack.look(|| self.glance(runner, camera))
+    }
+
+    /// A look from where it stands, after 0.2 s still: the image and the
+    /// rims in it.
+    fn glance(&self, runner: &mut Runner, camera: &PinholeCamera) -> Result<(CameraFrame, Vec<DetectedCup>)> {
+        let k = &self.knowledge;
         runner.wait(0.2)?;
         let frame = crate::brain::pick::look(runner, camera)?;
         let seen = crate::brain::perception::locate_cups(&frame, &k.cup, k.table_top_z, &self.cups);
-        let told = told.unwrap_or(&k.rack);
-        let (cups, present) = if told.is_empty() {
-            let cups = crate::brain::perception::rack_as_seen(&seen);
-            let present = vec![true; cups.len()];
-            (cups, present)
-        } else {
-            crate::brain::perception::rack_present(told, &seen, RACK_SEARCH_RADIUS)
-        };
-        Ok((frame, cups, present))
+        Ok((frame, seen))
     }
 
     /// Picks the nearest ball seen in `frame`; the belief the throw starts
@@ -244,16 +268,27 @@ impl<T: ThrowPlanner> Player<T> {
 
     /// A game: after the latency test and the calibration, rounds of look,
     /// pick, choose, throw and watch, learning from each throw, until no
-    /// cup is left or `max_throws` are spent. A look that finds no ball
-    /// (the ball boy has not put it back yet) waits and looks again.
+    /// cup is left or `max_throws` are spent. The rack is the one it was
+    /// told, or as it first saw it, less the cups it no longer sees, until
+    /// it sees a re-rack ([`rack`]); what it learned per metre of throw
+    /// holds across one. A look that finds no ball (the ball boy has not
+    /// put it back yet) waits and looks again.
     fn play_game(&mut self, runner: &mut Runner, max_throws: usize, log: &mut BrainLog) -> Result<()> {
         let camera = self.prepare(runner, log)?;
-        let mut told: Option<Vec<Vector3<f64>>> = None;
+        let k = &self.knowledge;
+        let track = TRACK_RADIUS_RIMS * k.cup.rim_radius;
+        let mut rack = RackMemory::told(k.rack.clone(), track, RACK_SEARCH_RADIUS);
         let mut misses_in_a_row = 0;
         while log.throws.len() < max_throws {
-            let (frame, cups, left) = self.look_at_table(runner, &camera, told.as_deref())?;
-            // A rack it was not told about is numbered as first seen.
-            told.get_or_insert_with(|| cups.clone());
+            let (frame, view) = self.look_at_rack(runner, &camera, &mut rack)?;
+            if view.renamed {
+                log::info!("the rack changed: {} cups, named afresh", view.rims.len());
+                log.reracks_seen.push(game::RerackSeen {
+                    after_throws: log.throws.len(),
+                    rims: view.rims.iter().map(|r| (*r).into()).collect(),
+                });
+            }
+            let (cups, left) = (view.rims, view.present);
             let ranked = game::rank_targets(&cups, &left, self.knowledge.cup.rim_radius);
             if ranked.is_empty() {
                 log.cleared = true;

@@ -42,25 +42,39 @@ pub fn rack_present(
     seen: &[DetectedCup],
     max_shift: f64,
 ) -> (Vec<Vector3<f64>>, Vec<bool>) {
-    let n = told.len();
-    let mut pairs: Vec<(f64, usize, usize)> = (0..n)
+    let pairs = pair_rims(told, seen, |_| max_shift);
+    let rack = told
+        .iter()
+        .zip(&pairs)
+        .map(|(t, p)| p.map_or(*t, |i| seen[i].rim_centre))
+        .collect();
+    (rack, pairs.iter().map(Option::is_some).collect())
+}
+
+/// For each cup of `told`, the rim of `seen` paired with it: closest pairs
+/// first (so a moved cup does not take its neighbour's rim), cup `k` only
+/// with a rim within `max_shift(k)` (m) of it.
+pub fn pair_rims(
+    told: &[Vector3<f64>],
+    seen: &[DetectedCup],
+    max_shift: impl Fn(usize) -> f64,
+) -> Vec<Option<usize>> {
+    let mut pairs: Vec<(f64, usize, usize)> = (0..told.len())
         .flat_map(|k| {
             seen.iter()
                 .enumerate()
                 .map(move |(i, c)| ((c.rim_centre - told[k]).xy().norm(), k, i))
         })
-        .filter(|(d, _, _)| *d <= max_shift)
+        .filter(|&(d, k, _)| d <= max_shift(k))
         .collect();
     pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut rack = told.to_vec();
-    let (mut cup_done, mut rim_used) = (vec![false; n], vec![false; seen.len()]);
+    let (mut paired, mut rim_used) = (vec![None; told.len()], vec![false; seen.len()]);
     for (_, k, i) in pairs {
-        if !cup_done[k] && !rim_used[i] {
-            (cup_done[k], rim_used[i]) = (true, true);
-            rack[k] = seen[i].rim_centre;
+        if paired[k].is_none() && !rim_used[i] {
+            (paired[k], rim_used[i]) = (Some(i), true);
         }
     }
-    (rack, cup_done)
+    paired
 }
 
 /// A rack it was not told about, as it sees it: the rims found, numbered
