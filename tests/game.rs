@@ -5,18 +5,33 @@
 use beerpong::brain::player;
 use beerpong::brain::throw::Planner;
 use beerpong::harness::game::{self, GameReport};
-use beerpong::layout::Layout;
+use beerpong::layout::{Layout, Table, formation};
 use beerpong::plant::{BallKind, Scene};
 use beerpong::world::World;
+use beerpong::world::rerack::Reracks;
+use beerpong::world::uncertainty::WorldSpec;
 
 mod common;
 
 fn play_game(scene: Scene, seed: u64, max_throws: usize) -> GameReport {
+    play_game_reracked(scene, seed, max_throws, &Reracks::default())
+}
+
+fn play_game_reracked(scene: Scene, seed: u64, max_throws: usize, reracks: &Reracks) -> GameReport {
     let ball = scene.ball_kind;
     let mut world = World::new(scene).with_camera().unwrap();
     // The brain loads its own files from the stock MJCF directory.
     let mut brain = player(ball, Layout::default(), Planner::Model).unwrap();
-    let r = game::game(&mut world, brain.as_mut(), Planner::Model, seed, max_throws, None).unwrap();
+    let r = game::game(
+        &mut world,
+        brain.as_mut(),
+        Planner::Model,
+        seed,
+        max_throws,
+        reracks,
+        None,
+    )
+    .unwrap();
     eprintln!("{}", r.to_text());
     r
 }
@@ -41,6 +56,92 @@ fn a_nominal_game_is_cleared_and_the_robot_sees_where_each_ball_went() {
         .collect();
     targets.sort();
     assert_eq!(targets, (0..6).collect::<Vec<_>>());
+}
+
+/// Re-racked at 3 cups left, untold: the robot sees the rack change, names
+/// the new triangle from its side, and clears it without a throw at a spot
+/// where no cup stands.
+#[test]
+fn a_re_rack_the_robot_was_not_told_of_is_seen_renamed_and_cleared() {
+    let reracks = Reracks::new(&[3], 6).unwrap();
+    let r = play_game_reracked(Scene::load(BallKind::Seed).unwrap(), 1, 10, &reracks);
+    assert!(r.cleared, "{}", r.to_text());
+    // The re-rack came once three cups were left, after the ball that hit
+    // the third settled.
+    let [rerack] = &r.reracks[..] else {
+        panic!("one re-rack: {:?}", r.reracks)
+    };
+    let hits_before = r.throw_log[..rerack.after_throw]
+        .iter()
+        .filter(|t| t.landed_cup.is_some());
+    assert_eq!(hits_before.count(), 3);
+    assert!(r.throw_log[rerack.after_throw - 1].landed_cup.is_some());
+    assert_eq!((rerack.cups, rerack.moved.len()), (3, 3));
+    // The world's cups after it: a 2-1 triangle, rims touching (80 mm),
+    // apex towards the robot on the axis, the back row's rims 25 mm from
+    // the table's far end (1.73 m).
+    let p = &rerack.rims;
+    let dist = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
+    for (a, b) in [(0, 1), (0, 2), (1, 2)] {
+        assert!((dist(p[a], p[b]) - 0.08).abs() < 1e-5, "{p:?}");
+    }
+    assert!(p[0][1].abs() < 1e-9 && p[0][0] < p[1][0], "{p:?}");
+    for back in &p[1..] {
+        assert!((back[0] + 0.04 - (1.73 - 0.025)).abs() < 1e-6, "{p:?}");
+    }
+    // The robot saw it before its next throw and named the three afresh.
+    let [seen] = &r.reracks_seen[..] else {
+        panic!("one re-rack seen: {:?}", r.reracks_seen)
+    };
+    assert_eq!((seen.after_throws, seen.rims.len()), (rerack.after_throw, 3));
+    for t in &r.throw_log[rerack.after_throw..] {
+        assert!(t.target < 3, "named 0..2 after the re-rack: {}", r.to_text());
+    }
+    // Every throw aimed where a cup stood.
+    for t in &r.throw_log {
+        let e = t.belief_error_m.unwrap();
+        assert!(
+            e < 0.005,
+            "believed rim {e} m off cup {:?}: {}",
+            t.target_cup,
+            r.to_text()
+        );
+    }
+}
+
+/// A re-rack moves only the cups left, each within the world's cup jitter
+/// of its spot, the same for the same seed and index.
+#[test]
+fn a_re_rack_moves_the_cups_left_into_the_formation_with_the_worlds_jitter() {
+    let spec = WorldSpec::parse("realistic").unwrap();
+    let rerack = |index: u64| {
+        let mut world = World::load(BallKind::Seed, spec.clone()).unwrap();
+        world.set_up(7).unwrap();
+        for k in [0, 2, 4] {
+            world.take_away_cup(k).unwrap();
+        }
+        let rims = world.rerack(7, index).unwrap().unwrap();
+        assert_eq!(world.cups_left(), [1, 3, 5], "taken cups stay away");
+        let s = world.truth();
+        for (&k, rim) in [1, 3, 5].iter().zip(&rims) {
+            let p = s.sim.site_pose(s.ids.cups[k].rim).translation.vector;
+            assert!((p.x - rim[0]).abs() < 1e-12 && (p.y - rim[1]).abs() < 1e-12);
+            let base = s.sim.site_pose(s.ids.cups[k].base).translation.vector;
+            assert!(
+                (base.xy() - p.xy()).norm() < 1e-12 && base.z.abs() < 1e-9,
+                "cup {k} stands"
+            );
+        }
+        rims
+    };
+    let spots = formation(Table::Seed, 3).unwrap();
+    let rims = rerack(0);
+    for (rim, spot) in rims.iter().zip(&spots) {
+        let d = (rim[0] - spot[0]).hypot(rim[1] - spot[1]);
+        assert!(d <= 0.005 + 1e-12, "{d}: within realistic.toml's cup_jitter_m");
+    }
+    assert_eq!(rerack(0), rims);
+    assert_ne!(rerack(1), rims);
 }
 
 /// The ball's drag raised in the world's files only (blunt coefficient
@@ -111,9 +212,24 @@ fn cli_game_prints_the_report_as_json() {
             assert!(t.get(key).is_some(), "{key} missing: {t}");
         }
     }
-    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_beerpong"))
-        .args(["game", "--max-throws", "0"])
-        .output()
-        .unwrap();
-    assert_eq!(bad.status.code(), Some(2));
+    for args in [
+        &["--max-throws", "0"][..],
+        &["--rerack", "0"],
+        &["--rerack", "abc"],
+        &["--rerack", "6,3"],
+        &["--rerack", "3,3"],
+        &["--rerack", "5"],
+    ] {
+        let bad = std::process::Command::new(env!("CARGO_BIN_EXE_beerpong"))
+            .arg("game")
+            .args(args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&bad.stderr);
+        assert_eq!(bad.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(args[1].split(',').next().unwrap()),
+            "{args:?}: {err}"
+        );
+    }
 }

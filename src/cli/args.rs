@@ -6,6 +6,7 @@ use crate::harness::video::Recorder;
 use crate::layout::{Layout, Rack, Table};
 use crate::plant::{BallKind, Scene};
 use crate::world::World;
+use crate::world::rerack::Reracks;
 use crate::world::uncertainty::WorldSpec;
 use anyhow::Context;
 use clap::Args;
@@ -201,6 +202,38 @@ pub fn check_target(cup: usize, layout: Layout) -> anyhow::Result<usize> {
     crate::plant::check_cup(cup, layout.cup_count()).map_err(|e| Usage(e.to_string()).into())
 }
 
+/// `--rerack 6,3` of a game.
+#[derive(Debug, Args)]
+pub struct RerackArg {
+    /// Re-rack the cups left into the rules' compact formation when this
+    /// many are left (a comma list, e.g. 6,3; formations for 1, 2, 3, 4
+    /// and 6 cups). The robot is not told: it sees the rack change.
+    #[arg(long, value_name = "COUNTS", value_delimiter = ',', value_parser = parse_rerack_count)]
+    pub rerack: Vec<usize>,
+}
+
+impl RerackArg {
+    pub fn get(&self, layout: Layout) -> anyhow::Result<Reracks> {
+        check_reracks(&self.rerack, layout)
+    }
+}
+
+/// A count of cups left to re-rack at (checked against the rack once it is
+/// known: [`check_reracks`]).
+pub fn parse_rerack_count(s: &str) -> Result<usize, String> {
+    match s.trim().parse() {
+        Ok(n) if n > 0 => Ok(n),
+        _ => Err(format!(
+            "a re-rack is at a count of cups left, a whole number from 1, got `{s}`"
+        )),
+    }
+}
+
+/// Re-rack counts checked by the library's one check against the rack.
+pub fn check_reracks(counts: &[usize], layout: Layout) -> anyhow::Result<Reracks> {
+    Reracks::new(counts, layout.cup_count()).map_err(|e| Usage(e.to_string()).into())
+}
+
 /// Simulated seconds: 0 < T <= 600.
 pub fn parse_seconds(s: &str) -> Result<f64, String> {
     let v: f64 = s.parse().map_err(|_| format!("`{s}` is not a number"))?;
@@ -277,6 +310,18 @@ mod tests {
         );
         assert!(err.downcast_ref::<Usage>().is_some());
         assert_eq!(check_target(9, Layout::new(Table::Seed, Rack::Ten)).unwrap(), 9);
+        assert_eq!(parse_rerack_count("3"), Ok(3));
+        for bad in ["0", "-1", "abc", "", "2.5"] {
+            assert!(parse_rerack_count(bad).is_err(), "{bad}");
+        }
+        let six = Layout::default();
+        assert_eq!(check_reracks(&[3, 4], six).unwrap().counts(), [4, 3]);
+        for bad in [&[6, 3][..], &[3, 3], &[5], &[10]] {
+            let err = check_reracks(bad, six).unwrap_err();
+            assert!(err.downcast_ref::<Usage>().is_some(), "{bad:?}: {err}");
+        }
+        let ten = Layout::new(Table::Seed, Rack::Ten);
+        assert_eq!(check_reracks(&[6, 3], ten).unwrap().counts(), [6, 3]);
         assert_eq!(parse_seconds("2.5"), Ok(2.5));
         for bad in ["0", "-3", "nan", "601", "x"] {
             assert!(parse_seconds(bad).is_err(), "{bad}");

@@ -1,6 +1,6 @@
 //! `game`: a whole game, until the rack is cleared or the throws are spent.
 
-use super::args::{BallArg, JsonArg, LayoutArg, SeedArg, VideoArg, WorldArg, check_outputs};
+use super::args::{BallArg, JsonArg, LayoutArg, RerackArg, SeedArg, VideoArg, WorldArg, check_outputs};
 use crate::brain::{self, throw::Planner};
 use crate::harness::game;
 use clap::Args;
@@ -21,6 +21,8 @@ pub struct GameArgs {
     #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u64).range(1..=200))]
     max_throws: u64,
     #[command(flatten)]
+    rerack: RerackArg,
+    #[command(flatten)]
     video: VideoArg,
     #[command(flatten)]
     output: JsonArg,
@@ -29,6 +31,7 @@ pub struct GameArgs {
 pub fn game(a: GameArgs) -> anyhow::Result<()> {
     check_outputs(&[a.video.video.as_deref()], &[])?;
     let layout = a.layout.get();
+    let reracks = a.rerack.get(layout)?;
     let mut world = a.ball.world_on(layout, &a.world.world)?;
     let mut brain = brain::player(a.ball.ball, layout, a.planner)?;
     let recorder = a.video.recorder(world.truth(), None)?;
@@ -38,6 +41,7 @@ pub fn game(a: GameArgs) -> anyhow::Result<()> {
         a.planner,
         a.seed.seed,
         a.max_throws as usize,
+        &reracks,
         recorder,
     )?;
     a.output.print(&r, || r.to_text())

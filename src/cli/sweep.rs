@@ -1,6 +1,8 @@
 //! `sweep` and `summarize`: many episodes and their summary.
 
-use super::args::{BallArg, JsonArg, LayoutArg, SeedBase, WorldArg, check_outputs};
+use super::args::{
+    BallArg, JsonArg, LayoutArg, SeedBase, WorldArg, check_outputs, check_reracks, parse_rerack_count,
+};
 use crate::brain::throw::Planner;
 use crate::harness::game_sweep::{self, GameLine, GameSummary};
 use crate::harness::sweep::{self, EpisodeLine, EpisodeWriter, Shard, Summary};
@@ -19,6 +21,10 @@ pub struct SweepArgs {
     /// Most throws of a game.
     #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u64).range(1..=200), requires = "games")]
     max_throws: u64,
+    /// Re-rack a game's cups left when this many are left (as `game
+    /// --rerack`, e.g. 6,3).
+    #[arg(long, value_name = "COUNTS", value_delimiter = ',', value_parser = parse_rerack_count, requires = "games")]
+    rerack: Vec<usize>,
     /// Worker threads (one simulation each).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=256))]
     jobs: u64,
@@ -43,10 +49,12 @@ pub struct SweepArgs {
 }
 
 pub fn sweep(a: SweepArgs) -> anyhow::Result<()> {
-    check_outputs(&[a.out.as_deref()], &[])?;
     if let Some(games) = a.games {
+        check_reracks(&a.rerack, a.layout.get())?;
+        check_outputs(&[a.out.as_deref()], &[])?;
         return sweep_games(&a, games as usize);
     }
+    check_outputs(&[a.out.as_deref()], &[])?;
     let episodes = a.episodes.unwrap_or(0) as usize;
     let indices = a
         .shard
@@ -80,6 +88,7 @@ fn setup(a: &SweepArgs) -> sweep::Setup {
 
 /// `sweep --games N`: the games' lines, then their summary.
 fn sweep_games(a: &SweepArgs, games: usize) -> anyhow::Result<()> {
+    let reracks = check_reracks(&a.rerack, a.layout.get())?;
     let indices = a.shard.map_or_else(|| (0..games).collect(), |s| s.indices(games));
     let file = a.out.as_deref().map(EpisodeWriter::create).transpose()?;
     let bar = indicatif::ProgressBar::new(indices.len() as u64);
@@ -90,7 +99,7 @@ fn sweep_games(a: &SweepArgs, games: usize) -> anyhow::Result<()> {
         bar.inc(1);
     };
     let (base, jobs, max) = (a.base.seed_base, a.jobs as usize, a.max_throws as usize);
-    let lines = game_sweep::run(&setup(a), base, &indices, jobs, max, &on_done)?;
+    let lines = game_sweep::run(&setup(a), base, &indices, jobs, max, &reracks, &on_done)?;
     bar.finish_and_clear();
     if let Some(f) = file {
         f.finish()?;

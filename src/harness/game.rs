@@ -1,9 +1,10 @@
 //! `beerpong game`: a whole game in one world. The brain plays through a
 //! [`Referee`], the world's side of the table between throws: it follows
 //! each released ball (ground truth) until it settles, has a hit cup taken
-//! away, and has the ball boy put the ball back on the robot's side.
+//! away, re-racks the cups left at the counts agreed ([`Reracks`]), and has
+//! the ball boy put the ball back on the robot's side.
 
-use crate::brain::game::ThrowRecord;
+use crate::brain::game::{RerackSeen, ThrowRecord};
 use crate::brain::throw::Planner;
 use crate::brain::{Brain, Goal};
 use crate::error::Result;
@@ -12,10 +13,11 @@ use crate::io::{Body, Command, Observation};
 use crate::layout::Layout;
 use crate::plant::BallKind;
 use crate::world::World;
+use crate::world::rerack::Reracks;
 use crate::world::scoring;
 use image::RgbImage;
 use nalgebra::Vector3;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 /// A ball settles once it has moved slower than this for `SETTLE_S`.
@@ -38,28 +40,48 @@ pub struct Outcome {
     rims: Vec<Vector3<f64>>,
 }
 
+/// A re-rack of a game (ground truth).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RerackLine {
+    /// Throws before it: it followed the ball of this throw (1 = the first).
+    pub after_throw: usize,
+    /// The cups re-racked (as many as were left).
+    pub cups: usize,
+    /// Which of the world's cups they were, in the formation's order.
+    pub moved: Vec<usize>,
+    /// Where their rims' centres stood after it (x, y), in the same order.
+    pub rims: Vec<[f64; 2]>,
+    /// Simulated time of the re-rack (s).
+    pub t: f64,
+}
+
 /// The world's side of the table during a game.
 pub struct Referee<'w> {
     world: &'w mut World,
     recorder: Option<Recorder>,
     seed: u64,
+    reracks: Reracks,
     held: Option<usize>,
     /// The ball in the air or rolling, its release time, its last position
     /// and how long it has been still.
     loose: Option<(usize, f64, Vector3<f64>, f64)>,
     outcomes: Vec<Outcome>,
+    /// The re-racks so far (`after_throw` is filled in by [`game`]).
+    reracked: Vec<RerackLine>,
 }
 
 impl<'w> Referee<'w> {
-    pub fn new(world: &'w mut World, seed: u64, recorder: Option<Recorder>) -> Referee<'w> {
+    pub fn new(world: &'w mut World, seed: u64, reracks: Reracks, recorder: Option<Recorder>) -> Referee<'w> {
         let held = world.held_ball();
         Referee {
             world,
             recorder,
             seed,
+            reracks,
             held,
             loose: None,
             outcomes: Vec::new(),
+            reracked: Vec::new(),
         }
     }
 
@@ -125,10 +147,35 @@ impl<'w> Referee<'w> {
         outcome.landed_cup = landed;
         if let Some(k) = landed {
             self.world.take_away_cup(k)?;
+            self.rerack_if_agreed()?;
         }
         let n = self.outcomes.len() as u64;
         self.world.return_ball(ball, self.seed, n)?;
         self.loose = None;
+        Ok(())
+    }
+
+    /// Re-racks the cups left if their count is one agreed (each count is
+    /// reached once: only a hit lowers it).
+    fn rerack_if_agreed(&mut self) -> Result<()> {
+        let moved = self.world.cups_left();
+        if !self.reracks.at(moved.len()) {
+            return Ok(());
+        }
+        let index = self.reracked.len() as u64;
+        if self.world.rerack(self.seed, index)?.is_some() {
+            // Where the cups stand now, read back from the simulation.
+            let all = self.rims();
+            let rims: Vec<[f64; 2]> = moved.iter().map(|&k| [all[k].x, all[k].y]).collect();
+            log::info!("re-racked {} cups: {rims:?}", moved.len());
+            self.reracked.push(RerackLine {
+                after_throw: 0,
+                cups: moved.len(),
+                moved,
+                rims,
+                t: self.world.truth().sim.time(),
+            });
+        }
         Ok(())
     }
 }
@@ -152,14 +199,27 @@ impl Body for Referee<'_> {
     }
 }
 
-/// One throw of a game report.
-#[derive(Debug, Clone, Serialize, serde::Deserialize)]
+/// One throw of a game report. Cup indices are the world's (its cups
+/// `cup0`, `cup1`, ...), except `target`, the brain's own name.
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ThrowLine {
+    /// The brain's name for the cup it aimed at: its numbering of the rack
+    /// as it sees it, which a re-rack changes; not a world cup index (that
+    /// is `target_cup`).
     pub target: usize,
+    /// The world's cup nearest the rim centre the brain believed it aimed
+    /// at, of those on the table at the release (null: no ball was
+    /// released, or no cup stood).
+    #[serde(default)]
+    pub target_cup: Option<usize>,
+    /// Horizontal distance (m) from the rim centre the brain believed to
+    /// `target_cup`'s true one: how well it saw where the cup was.
+    #[serde(default)]
+    pub belief_error_m: Option<f64>,
     pub landed_cup: Option<usize>,
-    /// Horizontal distance from the target's rim centre where the ball came
-    /// down through the rim's height (null: it never did, or the hand threw
-    /// nothing).
+    /// Horizontal distance from `target_cup`'s true rim centre where the
+    /// ball came down through the rims' height (null: it never did, or the
+    /// hand threw nothing).
     pub miss_m: Option<f64>,
     /// Where the robot's camera saw it pass the rim's height.
     pub observed_landing: Option<[f64; 2]>,
@@ -168,7 +228,7 @@ pub struct ThrowLine {
 }
 
 /// The `beerpong game` report.
-#[derive(Debug, Clone, Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct GameReport {
     pub seed: u64,
     pub rack: crate::layout::Rack,
@@ -182,6 +242,13 @@ pub struct GameReport {
     pub cups_left: usize,
     pub throws_to_clear: Option<usize>,
     pub throw_log: Vec<ThrowLine>,
+    /// The re-racks the game had (none in a line from before re-racks).
+    #[serde(default)]
+    pub reracks: Vec<RerackLine>,
+    /// The re-racks the robot saw, as it logged them (the rims as it
+    /// named them afresh).
+    #[serde(default)]
+    pub reracks_seen: Vec<RerackSeen>,
     pub sim_time_s: f64,
     pub wall_time_s: f64,
 }
@@ -206,11 +273,14 @@ impl GameReport {
                 .landed_cup
                 .map_or("missed".to_owned(), |k| format!("in cup {k}"));
             let miss = t.miss_m.map_or("-".to_owned(), |m| format!("{:.1} mm", m * 1e3));
-            s.push_str(&format!(
-                "  throw {}: at cup {}, {landed}, miss {miss}\n",
-                i + 1,
-                t.target
-            ));
+            let at = match t.target_cup {
+                Some(c) if c != t.target => format!("its cup {} (cup {c})", t.target),
+                _ => format!("cup {}", t.target),
+            };
+            s.push_str(&format!("  throw {}: at {at}, {landed}, miss {miss}\n", i + 1));
+            for r in self.reracks.iter().filter(|r| r.after_throw == i + 1) {
+                s.push_str(&format!("  re-racked the {} cups left\n", r.cups));
+            }
         }
         s.push_str(&format!(
             "{:.1} s simulated in {:.1} s\n",
@@ -226,24 +296,27 @@ pub fn time_limit_s(max_throws: usize) -> f64 {
     60.0 + 20.0 * max_throws as f64
 }
 
-/// Plays game `seed` on `world` with `brain`: at most `max_throws` throws.
+/// Plays game `seed` on `world` with `brain`: at most `max_throws` throws,
+/// the cups re-racked at the counts of `reracks`.
 pub fn game(
     world: &mut World,
     brain: &mut dyn Brain,
     planner: Planner,
     seed: u64,
     max_throws: usize,
+    reracks: &Reracks,
     recorder: Option<Recorder>,
 ) -> Result<GameReport> {
     let wall = Instant::now();
     world.set_up(seed)?;
     world.set_time_limit(time_limit_s(max_throws));
-    let mut referee = Referee::new(world, seed, recorder);
+    let mut referee = Referee::new(world, seed, reracks.clone(), recorder);
     let run = brain.run(&mut referee, Goal::Game { max_throws });
     let Referee {
         world,
         recorder,
         outcomes,
+        reracked,
         ..
     } = referee;
     world.set_time_limit(crate::world::EPISODE_LIMIT_S);
@@ -252,6 +325,13 @@ pub fn game(
         r.finish()?;
     }
     let throw_log: Vec<ThrowLine> = log.throws.iter().map(|t| line(t, &outcomes)).collect();
+    let reracks = reracked
+        .into_iter()
+        .map(|r| RerackLine {
+            after_throw: log.throws.iter().filter(|t| t.release_time < r.t).count(),
+            ..r
+        })
+        .collect();
     let hits = throw_log.iter().filter(|t| t.landed_cup.is_some()).count();
     let cups_left = world.cups_left().len();
     let cleared = cups_left == 0;
@@ -269,6 +349,8 @@ pub fn game(
         cups_left,
         throws_to_clear: cleared.then_some(throw_log.len()),
         throw_log,
+        reracks,
+        reracks_seen: log.reracks_seen.clone(),
         sim_time_s: world.truth().sim.time(),
         wall_time_s: wall.elapsed().as_secs_f64(),
     })
@@ -276,7 +358,9 @@ pub fn game(
 
 /// A throw as the robot logged it, with what became of the ball released
 /// nearest its planned release (within 0.5 s; none: the hand threw
-/// nothing).
+/// nothing). The brain's target is a name of its own (a re-rack renames
+/// the cups), so the cup it aimed at is the world's cup nearest the rim it
+/// believed, and the miss is measured from that cup's true rim.
 fn line(t: &ThrowRecord, outcomes: &[Outcome]) -> ThrowLine {
     let o = outcomes
         .iter()
@@ -286,16 +370,28 @@ fn line(t: &ThrowRecord, outcomes: &[Outcome]) -> ThrowLine {
                 .abs()
                 .total_cmp(&(b.t - t.release_time).abs())
         });
+    let believed = Vector3::from(t.rim);
+    let aimed_at = o.and_then(|o| nearest_cup(&o.rims, &believed));
+    let rim = |o: &Outcome| aimed_at.map(|k| o.rims[k]);
     let miss = o.and_then(|o| {
-        let rim = o.rims.get(t.target)?;
-        let c = o.crossing?;
+        let (rim, c) = (rim(o)?, o.crossing?);
         Some((c[0] - rim.x).hypot(c[1] - rim.y))
     });
     ThrowLine {
         target: t.target,
+        target_cup: aimed_at,
+        belief_error_m: o.and_then(rim).map(|r| (r - believed).xy().norm()),
         landed_cup: o.and_then(|o| o.landed_cup),
         miss_m: miss,
         observed_landing: t.observed,
         landing: o.and_then(|o| o.crossing),
     }
+}
+
+/// The cup of `rims` (true rim centres) nearest `p`, of those on the table
+/// (a cup taken away lies far below it).
+fn nearest_cup(rims: &[Vector3<f64>], p: &Vector3<f64>) -> Option<usize> {
+    (0..rims.len())
+        .filter(|&k| rims[k].z > -1.0)
+        .min_by(|&a, &b| (rims[a] - p).xy().norm().total_cmp(&(rims[b] - p).xy().norm()))
 }

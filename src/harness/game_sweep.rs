@@ -7,6 +7,7 @@ use crate::harness::game::{self, GameReport};
 use crate::harness::sensitivity::wilson;
 use crate::harness::sweep::{Setup, episode_seed};
 use crate::world::World;
+use crate::world::rerack::Reracks;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::sync::Mutex;
@@ -25,14 +26,15 @@ pub struct GameLine {
     pub seed: u64,
 }
 
-/// Runs games `indices` of `setup` (at most `max_throws` throws each) on
-/// `jobs` threads; `on_done` sees each line.
+/// Runs games `indices` of `setup` (at most `max_throws` throws each, the
+/// cups re-racked at `reracks`) on `jobs` threads; `on_done` sees each line.
 pub fn run(
     setup: &Setup,
     seed_base: u64,
     indices: &[usize],
     jobs: usize,
     max_throws: usize,
+    reracks: &Reracks,
     on_done: &(dyn Fn(&GameLine) + Sync),
 ) -> Result<Vec<GameLine>> {
     let next = AtomicUsize::new(0);
@@ -46,8 +48,8 @@ pub fn run(
                     let mut brain = crate::brain::player(setup.ball, setup.layout, setup.planner)?;
                     while let Some(&index) = indices.get(next.fetch_add(1, Ordering::Relaxed)) {
                         let (seed, _) = episode_seed(seed_base, index, 1);
-                        let played =
-                            game::game(&mut world, brain.as_mut(), setup.planner, seed, max_throws, None);
+                        let (brain, planner) = (brain.as_mut(), setup.planner);
+                        let played = game::game(&mut world, brain, planner, seed, max_throws, reracks, None);
                         let line = GameLine {
                             index,
                             seed,
@@ -211,6 +213,8 @@ mod tests {
             .iter()
             .map(|h| ThrowLine {
                 target: 0,
+                target_cup: Some(0),
+                belief_error_m: Some(0.001),
                 landed_cup: h.then_some(0),
                 miss_m: Some(0.01),
                 observed_landing: None,
@@ -236,6 +240,8 @@ mod tests {
                 cups_left: cups - n_hits,
                 throws_to_clear: cleared.then_some(hits.len()),
                 throw_log,
+                reracks: Vec::new(),
+                reracks_seen: Vec::new(),
                 sim_time_s: 1.0,
                 wall_time_s: 1.0,
             }),
