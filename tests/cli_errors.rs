@@ -97,6 +97,22 @@ fn negative_seeds_and_missing_cups_say_what_is_wrong() {
             "shard = 3/2 is invalid: need I/N with 1 <= I <= N",
         ),
         (vec!["detect", "--width", "0"], "--width"),
+        (vec!["game", "--rerack", "0"], "a whole number from 1, got `0`"),
+        (vec!["game", "--rerack", "abc"], "got `abc`"),
+        (
+            vec!["game", "--rerack", "6,3"],
+            "cannot re-rack at 6 cups left: the rack has 6 cups",
+        ),
+        (
+            vec!["game", "--rerack", "3,3"],
+            "at 3 cups left: the count is given twice",
+        ),
+        (
+            vec!["game", "--rack", "ten", "--rerack", "6,5"],
+            "at 5 cups left: the rules have formations for 1, 2, 3, 4, 6 cups",
+        ),
+        (vec!["sweep", "--games", "2", "--rerack", "7"], "at 7 cups left"),
+        (vec!["sweep", "--episodes", "2", "--rerack", "3"], "needs --games"),
     ] {
         let (out, _) = beerpong_within(&args, Duration::from_secs(20));
         let stderr = String::from_utf8_lossy(&out.stderr);

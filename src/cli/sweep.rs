@@ -1,7 +1,7 @@
 //! `sweep` and `summarize`: many episodes and their summary.
 
 use super::args::{
-    BallArg, JsonArg, LayoutArg, SeedBase, WorldArg, check_outputs, check_reracks, parse_rerack_count,
+    BallArg, JsonArg, LayoutArg, SeedBase, Usage, WorldArg, check_outputs, check_reracks, parse_rerack_count,
 };
 use crate::brain::throw::Planner;
 use crate::harness::game_sweep::{self, GameLine, GameSummary};
@@ -23,7 +23,7 @@ pub struct SweepArgs {
     max_throws: u64,
     /// Re-rack a game's cups left when this many are left (as `game
     /// --rerack`, e.g. 6,3).
-    #[arg(long, value_name = "COUNTS", value_delimiter = ',', value_parser = parse_rerack_count, requires = "games")]
+    #[arg(long, value_name = "COUNTS", value_delimiter = ',', value_parser = parse_rerack_count)]
     rerack: Vec<usize>,
     /// Worker threads (one simulation each).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=256))]
@@ -53,6 +53,9 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<()> {
         check_reracks(&a.rerack, a.layout.get())?;
         check_outputs(&[a.out.as_deref()], &[])?;
         return sweep_games(&a, games as usize);
+    }
+    if !a.rerack.is_empty() {
+        return Err(Usage("--rerack re-racks games: it needs --games".into()).into());
     }
     check_outputs(&[a.out.as_deref()], &[])?;
     let episodes = a.episodes.unwrap_or(0) as usize;

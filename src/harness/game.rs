@@ -274,7 +274,7 @@ impl GameReport {
                 .map_or("missed".to_owned(), |k| format!("in cup {k}"));
             let miss = t.miss_m.map_or("-".to_owned(), |m| format!("{:.1} mm", m * 1e3));
             let at = match t.target_cup {
-                Some(c) if c != t.target => format!("its cup {} (cup {c})", t.target),
+                Some(c) if c != t.target => format!("cup {c} (the robot's {})", t.target),
                 _ => format!("cup {}", t.target),
             };
             s.push_str(&format!("  throw {}: at {at}, {landed}, miss {miss}\n", i + 1));
