@@ -279,11 +279,12 @@ impl Stats {
 fn game_per_cup<'a>(reports: impl Iterator<Item = &'a GameReport>, cups: usize) -> Vec<Rate> {
     let mut counts = vec![(0, 0); cups];
     for t in reports.flat_map(|r| &r.throw_log) {
-        if counts.len() <= t.target {
-            counts.resize(t.target + 1, (0, 0));
+        let k = t.world_target();
+        if counts.len() <= k {
+            counts.resize(k + 1, (0, 0));
         }
-        counts[t.target].0 += 1;
-        counts[t.target].1 += usize::from(t.landed_cup.is_some());
+        counts[k].0 += 1;
+        counts[k].1 += usize::from(t.landed_cup.is_some());
     }
     counts.into_iter().map(|(n, h)| Rate::of(h, n)).collect()
 }
@@ -314,12 +315,12 @@ pub fn offsets(g: &Group) -> Vec<Offset> {
         .filter_map(|t| {
             let (p, rim) = (t.landing?, t.target_rim?);
             let landed = match t.landed_cup {
-                Some(k) if k == t.target => Landed::Target,
+                Some(k) if k == t.world_target() => Landed::Target,
                 Some(_) => Landed::OtherCup,
                 None => Landed::Missed,
             };
             Some(Offset {
-                target: t.target,
+                target: t.world_target(),
                 dx: p[0] - rim[0],
                 dy: p[1] - rim[1],
                 landed,
