@@ -113,6 +113,7 @@ fn negative_seeds_and_missing_cups_say_what_is_wrong() {
         ),
         (vec!["sweep", "--games", "2", "--rerack", "7"], "at 7 cups left"),
         (vec!["sweep", "--episodes", "2", "--rerack", "3"], "needs --games"),
+        (vec!["sweep", "--episodes", "2", "--max-throws", "3"], "--games"),
     ] {
         let (out, _) = beerpong_within(&args, Duration::from_secs(20));
         let stderr = String::from_utf8_lossy(&out.stderr);

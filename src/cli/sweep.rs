@@ -18,9 +18,10 @@ pub struct SweepArgs {
     /// Whole games instead (`beerpong game`), up to --max-throws each.
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
     games: Option<u64>,
-    /// Most throws of a game.
-    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u64).range(1..=200), requires = "games")]
-    max_throws: u64,
+    /// Most throws of a game [default: 30]. (An `Option`: clap does not
+    /// apply `requires` to a default value.)
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=200), requires = "games")]
+    max_throws: Option<u64>,
     /// Re-rack a game's cups left when this many are left (as `game
     /// --rerack`, e.g. 6,3).
     #[arg(long, value_name = "COUNTS", value_delimiter = ',', value_parser = parse_rerack_count)]
@@ -101,7 +102,7 @@ fn sweep_games(a: &SweepArgs, games: usize) -> anyhow::Result<()> {
         }
         bar.inc(1);
     };
-    let (base, jobs, max) = (a.base.seed_base, a.jobs as usize, a.max_throws as usize);
+    let (base, jobs, max) = (a.base.seed_base, a.jobs as usize, a.max_throws.unwrap_or(30) as usize);
     let lines = game_sweep::run(&setup(a), base, &indices, jobs, max, &reracks, &on_done)?;
     bar.finish_and_clear();
     if let Some(f) = file {
