@@ -601,6 +601,12 @@ impl Model {
         (g.offwidth.max(0) as u32, g.offheight.max(0) as u32)
     }
 
+    /// Vertical field of view of MuJoCo's free camera in degrees
+    /// (`<visual><global fovy>`).
+    pub fn free_camera_fovy(&self) -> f64 {
+        self.raw().vis.global.fovy as f64
+    }
+
     /// Near and far clipping distances in metres (`vis.map` × `stat.extent`).
     pub fn depth_range(&self) -> (f64, f64) {
         let m = self.raw();

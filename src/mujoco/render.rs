@@ -11,6 +11,24 @@ use image::{ImageBuffer, Luma, RgbImage};
 /// Depth image in metres along the camera axis.
 pub type DepthImage = ImageBuffer<Luma<f32>, Vec<f32>>;
 
+/// Where an image is rendered from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum View {
+    /// A camera of the model.
+    Fixed(CameraId),
+    /// MuJoCo's free camera, with the model's `<visual><global fovy>`: its
+    /// optical centre `distance` back from `lookat` along the view
+    /// direction, which points `azimuth` degrees about +z from +x and
+    /// `elevation` degrees above the horizontal; image up is the vertical
+    /// tilted by the elevation (no roll).
+    Free {
+        lookat: [f64; 3],
+        distance: f64,
+        azimuth: f64,
+        elevation: f64,
+    },
+}
+
 /// Owns MuJoCo's visual scene, options and rendering context (and the GL
 /// context they live in). Dropping it frees them in order, with the GL
 /// context current.
@@ -109,13 +127,25 @@ impl Renderer {
         height: u32,
         with_depth: bool,
     ) -> Result<(RgbImage, Option<DepthImage>)> {
+        self.render_view(sim, View::Fixed(camera), width, height, with_depth)
+    }
+
+    /// As [`Renderer::render`], from any [`View`].
+    pub fn render_view(
+        &mut self,
+        sim: &Simulation,
+        view: View,
+        width: u32,
+        height: u32,
+        with_depth: bool,
+    ) -> Result<(RgbImage, Option<DepthImage>)> {
         let m = sim.model();
         if (m.ngeom(), m.ncam(), m.nbody()) != self.layout {
             return Err(Error::LayoutMismatch {
                 what: "rendering with a renderer made for another model",
             });
         }
-        let camera = m.check_id(camera)?;
+        let mut cam = mjv_camera(m, view)?;
         let (mw, mh) = self.max_size;
         if width == 0 || height == 0 || width > mw || height > mh {
             return Err(Error::ImageSize {
@@ -126,11 +156,6 @@ impl Renderer {
             });
         }
         self.gl.make_current()?;
-        let mut cam = sys::mjvCamera::default();
-        // SAFETY: `cam` is valid for writing.
-        unsafe { sys::mjv_defaultCamera(&mut cam) };
-        cam.type_ = sys::mjtCamera__mjCAMERA_FIXED as i32;
-        cam.fixedcamid = camera.index() as i32;
         let (w, h) = (width as usize, height as usize);
         let mut rgb = vec![0u8; w * h * 3];
         let mut depth = if with_depth { vec![0f32; w * h] } else { Vec::new() };
@@ -182,6 +207,42 @@ impl Renderer {
         };
         Ok((image, depth_image))
     }
+}
+
+/// MuJoCo's camera for a view (checked: a camera of `m`, a finite free view
+/// with a positive distance).
+fn mjv_camera(m: &Model, view: View) -> Result<sys::mjvCamera> {
+    let mut cam = sys::mjvCamera::default();
+    // SAFETY: `cam` is valid for writing.
+    unsafe { sys::mjv_defaultCamera(&mut cam) };
+    match view {
+        View::Fixed(camera) => {
+            let camera = m.check_id(camera)?;
+            cam.type_ = sys::mjtCamera__mjCAMERA_FIXED as i32;
+            cam.fixedcamid = camera.index() as i32;
+        }
+        View::Free {
+            lookat,
+            distance,
+            azimuth,
+            elevation,
+        } => {
+            let finite = lookat
+                .iter()
+                .chain(&[distance, azimuth, elevation])
+                .all(|v| v.is_finite());
+            if !finite || distance <= 0.0 {
+                return Err(Error::InvalidArgument {
+                    name: "free view",
+                    value: format!("{view:?}"),
+                    expected: "finite, with a positive distance",
+                });
+            }
+            cam.type_ = sys::mjtCamera__mjCAMERA_FREE as i32;
+            (cam.lookat, cam.distance, cam.azimuth, cam.elevation) = (lookat, distance, azimuth, elevation);
+        }
+    }
+    Ok(cam)
 }
 
 impl Drop for Renderer {
