@@ -236,6 +236,10 @@ pub enum Error {
     #[error("cannot write {}: {reason}", path.display())]
     Output { path: PathBuf, reason: String },
 
+    /// Drawing text onto a video frame failed.
+    #[error("cannot draw the caption on a video frame: {reason}")]
+    Caption { reason: String },
+
     /// An I/O error with the path it concerns.
     #[error("{}: {source}", path.display())]
     Io {

@@ -8,11 +8,13 @@ pub mod game;
 pub mod game_sweep;
 pub mod images;
 pub mod info;
+pub mod overlay;
 pub mod pick;
 pub mod play;
 pub mod plot;
 pub mod sensitivity;
 pub mod sweep;
+pub mod tracking;
 pub mod video;
 pub mod watch;
 

@@ -11,7 +11,9 @@ use std::path::Path;
 /// Font for labels (Debian's fonts-dejavu-core); without it the plot has none.
 const FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
-fn register_font() -> bool {
+/// Registers [`FONT`] as plotters' "sans-serif" (once); false if it is
+/// missing (the plots and video captions then go without text).
+pub(crate) fn register_font() -> bool {
     static DONE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     *DONE.get_or_init(|| {
         let Ok(bytes) = std::fs::read(FONT) else {

@@ -1,10 +1,16 @@
-//! Video of an episode: the broadcast camera rendered at a fixed rate of
-//! simulated time, piped as raw RGB frames into `ffmpeg` (H.264 MP4), and/or
-//! written as numbered PNGs.
+//! Video of an episode: the broadcast camera (fixed, or tracking a point)
+//! rendered at a fixed rate of simulated time, optionally captioned, piped
+//! as raw RGB frames into `ffmpeg` (H.264 MP4), and/or written as numbered
+//! PNGs.
 
+use crate::brain::vision::camera::PinholeCamera;
 use crate::error::{Error, Result};
-use crate::mujoco::{CameraId, Renderer};
+use crate::harness::overlay;
+use crate::harness::tracking::Tracker;
+use crate::mujoco::{CameraId, Renderer, View};
 use crate::plant::Scene;
+use image::RgbImage;
+use nalgebra::Vector3;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
@@ -58,7 +64,7 @@ impl FfmpegWriter {
         })
     }
 
-    pub fn push(&mut self, rgb: &image::RgbImage) -> Result<()> {
+    pub fn push(&mut self, rgb: &RgbImage) -> Result<()> {
         if rgb.as_raw().len() != self.frame_bytes {
             return Err(self.output_error("the frame size changed".into()));
         }
@@ -108,7 +114,15 @@ impl Drop for FfmpegWriter {
     }
 }
 
-/// Renders a camera every 1/fps s of simulated time into a video and/or PNGs.
+/// Called with every frame's scene, the camera it was rendered from and
+/// the frame as written (caption included): how a test sees what each
+/// frame shows.
+pub type FrameHook = Box<dyn FnMut(&Scene, &PinholeCamera, &RgbImage)>;
+
+/// Renders a camera every 1/fps s of simulated time into a video and/or
+/// PNGs; optionally turning it to follow a point ([`Recorder::tracking`])
+/// and with a caption over each frame ([`Recorder::set_caption`]). What to
+/// follow and what to write is its owner's business: it knows no game.
 pub struct Recorder {
     renderer: Renderer,
     camera: CameraId,
@@ -119,6 +133,10 @@ pub struct Recorder {
     frames: usize,
     video: Option<FfmpegWriter>,
     png_dir: Option<PathBuf>,
+    tracker: Option<Tracker>,
+    target: Option<Vector3<f64>>,
+    caption: Vec<String>,
+    hook: Option<FrameHook>,
 }
 
 impl Recorder {
@@ -150,7 +168,54 @@ impl Recorder {
             frames: 0,
             video,
             png_dir: png_dir.map(Path::to_path_buf),
+            tracker: None,
+            target: None,
+            caption: Vec::new(),
+            hook: None,
         })
+    }
+
+    /// The camera turns to keep what [`Recorder::follow`] names in frame
+    /// (see [`Tracker`]), from the recorder's camera.
+    pub fn tracking(mut self, scene: &Scene) -> Result<Recorder> {
+        let mut t = Tracker::new(&scene.sim, self.camera, self.width, self.height)?;
+        t.reserve_bottom(self.reserved_fraction());
+        self.tracker = Some(t);
+        Ok(self)
+    }
+
+    /// The point a tracking camera keeps in frame from the next frame on
+    /// (none: it eases back to its own framing).
+    pub fn follow(&mut self, target: Option<Vector3<f64>>) {
+        self.target = target;
+    }
+
+    /// Lines written over every later frame (none: no caption); a tracking
+    /// camera keeps what it follows clear of them.
+    pub fn set_caption(&mut self, lines: Vec<String>) {
+        self.caption = lines;
+        let reserve = self.reserved_fraction();
+        if let Some(t) = &mut self.tracker {
+            t.reserve_bottom(reserve);
+        }
+    }
+
+    fn reserved_fraction(&self) -> f64 {
+        overlay::reserved_height(self.caption.len(), self.height) as f64 / self.height as f64
+    }
+
+    /// Calls `hook` with every later frame (see [`FrameHook`]).
+    pub fn on_frame(&mut self, hook: FrameHook) {
+        self.hook = Some(hook);
+    }
+
+    /// The camera the next frame is rendered from (as the last frame left
+    /// it, when tracking), as a pinhole model.
+    pub fn camera(&self, scene: &Scene) -> PinholeCamera {
+        match &self.tracker {
+            Some(t) => t.camera(self.width, self.height),
+            None => PinholeCamera::from_model(&scene.sim, self.camera, self.width, self.height),
+        }
     }
 
     /// Captures a frame if one is due at the simulation's current time.
@@ -159,11 +224,27 @@ impl Recorder {
             return Ok(());
         }
         self.next += self.period;
-        let (rgb, _) = self
+        let view = match &mut self.tracker {
+            Some(t) => {
+                t.step(self.target.as_ref(), self.period);
+                t.view()
+            }
+            None => View::Fixed(self.camera),
+        };
+        let (mut rgb, _) = self
             .renderer
-            .render(&scene.sim, self.camera, self.width, self.height, false)?;
+            .render_view(&scene.sim, view, self.width, self.height, false)?;
+        overlay::draw_caption(&mut rgb, &self.caption)?;
+        let camera = self.camera(scene);
+        if let Some(hook) = &mut self.hook {
+            hook(scene, &camera, &rgb);
+        }
+        self.write(&rgb)
+    }
+
+    fn write(&mut self, rgb: &RgbImage) -> Result<()> {
         if let Some(v) = &mut self.video {
-            v.push(&rgb)?;
+            v.push(rgb)?;
         }
         if let Some(dir) = &self.png_dir {
             let path = dir.join(format!("frame_{:05}.png", self.frames));
