@@ -4,6 +4,7 @@ use super::args::{BallArg, JsonArg, LayoutArg, SeedArg, VideoArg, WorldArg, chec
 use crate::brain::{self, throw::Planner};
 use crate::harness::game;
 use clap::Args;
+use std::path::PathBuf;
 
 #[derive(Debug, Args)]
 pub struct GameArgs {
@@ -22,16 +23,22 @@ pub struct GameArgs {
     max_throws: u64,
     #[command(flatten)]
     video: VideoArg,
+    /// Also write each video frame as PNG into this directory. The game's
+    /// video turns its camera to keep the ball in frame and captions each
+    /// frame with the throw, the cups left and the last result.
+    #[arg(long)]
+    frames: Option<PathBuf>,
     #[command(flatten)]
     output: JsonArg,
 }
 
 pub fn game(a: GameArgs) -> anyhow::Result<()> {
-    check_outputs(&[a.video.video.as_deref()], &[])?;
+    check_outputs(&[a.video.video.as_deref()], &[a.frames.as_deref()])?;
     let layout = a.layout.get();
     let mut world = a.ball.world_on(layout, &a.world.world)?;
     let mut brain = brain::player(a.ball.ball, layout, a.planner)?;
-    let recorder = a.video.recorder(world.truth(), None)?;
+    let recorder = a.video.recorder(world.truth(), a.frames.as_deref())?;
+    let recorder = recorder.map(|r| r.tracking(world.truth())).transpose()?;
     let r = game::game(
         &mut world,
         brain.as_mut(),

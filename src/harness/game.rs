@@ -23,6 +23,9 @@ const SETTLE_SPEED: f64 = 0.02;
 const SETTLE_S: f64 = 0.3;
 /// A ball still moving this long after its release is returned anyway.
 const GIVE_UP_S: f64 = 4.0;
+/// A ball below this height (m) has fallen off the table: it is returned
+/// at once (the video need not follow it to the floor).
+pub const FALLEN_Z: f64 = -0.5;
 
 /// What became of one released ball (ground truth).
 #[derive(Debug, Clone, Serialize)]
@@ -38,29 +41,94 @@ pub struct Outcome {
     rims: Vec<Vector3<f64>>,
 }
 
+impl Outcome {
+    /// For the video: "in cup 4", "missed: 23 mm off cup 5" (from the
+    /// nearest cup standing at the release), "missed".
+    fn result(&self) -> String {
+        if let Some(k) = self.landed_cup {
+            return format!("in cup {k}");
+        }
+        let nearest = self.crossing.and_then(|[x, y]| {
+            self.rims
+                .iter()
+                .enumerate()
+                .filter(|(_, r)| r.z > FALLEN_Z)
+                .map(|(k, r)| (k, (r.x - x).hypot(r.y - y)))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+        });
+        match nearest {
+            Some((k, d)) => format!("missed: {:.0} mm off cup {k}", d * 1e3),
+            None => "missed".to_owned(),
+        }
+    }
+}
+
 /// The world's side of the table during a game.
 pub struct Referee<'w> {
     world: &'w mut World,
     recorder: Option<Recorder>,
     seed: u64,
+    /// The game's most throws (for the caption).
+    max_throws: usize,
     held: Option<usize>,
     /// The ball in the air or rolling, its release time, its last position
     /// and how long it has been still.
     loose: Option<(usize, f64, Vector3<f64>, f64)>,
     outcomes: Vec<Outcome>,
+    /// The last settled throw's number and result, for the video's caption.
+    last: Option<(usize, String)>,
 }
 
 impl<'w> Referee<'w> {
-    pub fn new(world: &'w mut World, seed: u64, recorder: Option<Recorder>) -> Referee<'w> {
+    pub fn new(
+        world: &'w mut World,
+        seed: u64,
+        max_throws: usize,
+        recorder: Option<Recorder>,
+    ) -> Referee<'w> {
         let held = world.held_ball();
-        Referee {
+        let mut r = Referee {
             world,
             recorder,
             seed,
+            max_throws,
             held,
             loose: None,
             outcomes: Vec::new(),
+            last: None,
+        };
+        r.update_caption();
+        r
+    }
+
+    /// The video's caption: the throw under way (the last one once all are
+    /// spent), the cups left and the last result.
+    fn update_caption(&mut self) {
+        let Some(r) = &mut self.recorder else {
+            return;
+        };
+        let throws = self.outcomes.len();
+        let cups = self.world.cups_left().len();
+        let under_way = (throws + usize::from(self.loose.is_none())).min(self.max_throws);
+        let mut lines = vec![
+            if cups == 0 {
+                format!("cleared in {throws} throws")
+            } else {
+                format!("throw {under_way} of {}", self.max_throws)
+            },
+            format!("{cups} {} left", if cups == 1 { "cup" } else { "cups" }),
+        ];
+        if let Some((n, result)) = &self.last {
+            lines.push(format!("throw {n} \u{2014} {result}"));
         }
+        r.set_caption(lines);
+    }
+
+    /// What the camera follows: the ball in the air or rolling, else the
+    /// one in the hand (ground truth; the video is the harness's).
+    fn followed(&self) -> Option<Vector3<f64>> {
+        let ball = self.loose.map(|l| l.0).or(self.held)?;
+        Some(self.world.truth().true_ball_position(ball))
     }
 
     fn after_step(&mut self) -> Result<()> {
@@ -76,12 +144,15 @@ impl<'w> Referee<'w> {
                 crossing: None,
                 rims,
             });
+            self.update_caption();
         }
         self.held = held;
         if let Some(loose) = self.loose {
             self.follow(loose)?;
         }
+        let target = self.followed();
         if let Some(r) = &mut self.recorder {
+            r.follow(target);
             r.capture(self.world.truth())?;
         }
         Ok(())
@@ -116,7 +187,7 @@ impl<'w> Referee<'w> {
         } else {
             0.0
         };
-        let done = still >= SETTLE_S || p.z < -0.5 || t - t0 > GIVE_UP_S;
+        let done = still >= SETTLE_S || p.z < FALLEN_Z || t - t0 > GIVE_UP_S;
         if !done {
             self.loose = Some((ball, t0, p, still));
             return Ok(());
@@ -126,9 +197,12 @@ impl<'w> Referee<'w> {
         if let Some(k) = landed {
             self.world.take_away_cup(k)?;
         }
-        let n = self.outcomes.len() as u64;
-        self.world.return_ball(ball, self.seed, n)?;
+        let result = outcome.result();
+        let n = self.outcomes.len();
+        self.last = Some((n, result));
+        self.world.return_ball(ball, self.seed, n as u64)?;
         self.loose = None;
+        self.update_caption();
         Ok(())
     }
 }
@@ -238,7 +312,7 @@ pub fn game(
     let wall = Instant::now();
     world.set_up(seed)?;
     world.set_time_limit(time_limit_s(max_throws));
-    let mut referee = Referee::new(world, seed, recorder);
+    let mut referee = Referee::new(world, seed, max_throws, recorder);
     let run = brain.run(&mut referee, Goal::Game { max_throws });
     let Referee {
         world,
@@ -297,5 +371,38 @@ fn line(t: &ThrowRecord, outcomes: &[Outcome]) -> ThrowLine {
         miss_m: miss,
         observed_landing: t.observed,
         landing: o.and_then(|o| o.crossing),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn outcome(landed_cup: Option<usize>, crossing: Option<[f64; 2]>) -> Outcome {
+        Outcome {
+            t: 0.0,
+            landed_cup,
+            crossing,
+            // Cup 1 taken away (under the floor) before this throw.
+            rims: vec![
+                Vector3::new(1.5, 0.0, 0.11),
+                Vector3::new(1.58, 0.0, -4.89),
+                Vector3::new(1.58, 0.09, 0.11),
+            ],
+        }
+    }
+
+    #[test]
+    fn a_result_names_the_cup_or_how_far_off_the_nearest_standing_cup_it_came_down() {
+        assert_eq!(outcome(Some(2), Some([1.58, 0.09])).result(), "in cup 2");
+        assert_eq!(
+            outcome(None, Some([1.6, 0.0])).result(),
+            "missed: 92 mm off cup 2"
+        );
+        assert_eq!(
+            outcome(None, Some([1.45, 0.0])).result(),
+            "missed: 50 mm off cup 0"
+        );
+        assert_eq!(outcome(None, None).result(), "missed");
     }
 }

@@ -5,7 +5,7 @@
 
 use crate::brain::vision::camera::PinholeCamera;
 use crate::error::{Error, Result};
-use crate::harness::overlay;
+use crate::harness::overlay::{self, PixelBox};
 use crate::harness::tracking::Tracker;
 use crate::mujoco::{CameraId, Renderer, View};
 use crate::plant::Scene;
@@ -114,10 +114,18 @@ impl Drop for FfmpegWriter {
     }
 }
 
-/// Called with every frame's scene, the camera it was rendered from and
-/// the frame as written (caption included): how a test sees what each
+/// What a frame showed: the scene, the camera it was rendered from, the
+/// frame as written and where its caption covers it.
+pub struct Frame<'a> {
+    pub scene: &'a Scene,
+    pub camera: &'a PinholeCamera,
+    pub image: &'a RgbImage,
+    pub caption: Option<PixelBox>,
+}
+
+/// Called with every frame before it is written: how a test sees what each
 /// frame shows.
-pub type FrameHook = Box<dyn FnMut(&Scene, &PinholeCamera, &RgbImage)>;
+pub type FrameHook = Box<dyn FnMut(&Frame)>;
 
 /// Renders a camera every 1/fps s of simulated time into a video and/or
 /// PNGs; optionally turning it to follow a point ([`Recorder::tracking`])
@@ -234,10 +242,15 @@ impl Recorder {
         let (mut rgb, _) = self
             .renderer
             .render_view(&scene.sim, view, self.width, self.height, false)?;
-        overlay::draw_caption(&mut rgb, &self.caption)?;
+        let caption = overlay::draw_caption(&mut rgb, &self.caption)?;
         let camera = self.camera(scene);
         if let Some(hook) = &mut self.hook {
-            hook(scene, &camera, &rgb);
+            hook(&Frame {
+                scene,
+                camera: &camera,
+                image: &rgb,
+                caption,
+            });
         }
         self.write(&rgb)
     }
