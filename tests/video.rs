@@ -43,6 +43,9 @@ type Log = Rc<RefCell<Vec<Sighting>>>;
 /// ones, quicker to render, where only the camera's pose matters.
 const SEEING: (u32, u32) = (320, 240);
 const SMALL: (u32, u32) = (160, 120);
+/// The game's frame rate: half the CLI's, as a frame costs its rendering
+/// (30 ms on llvmpipe, whatever the size).
+const FPS: u32 = 15;
 
 impl Sighting {
     /// The ball lies 1 % in from the frame's edges, clear of the caption.
@@ -84,8 +87,8 @@ fn drawn_at(frame: &RgbImage, [u, v]: [f64; 2]) -> bool {
 /// A tracking broadcast recorder (into `video`, if given) whose hook logs
 /// where each frame shows each ball in play (not taken away under the
 /// floor with its cup).
-fn logging_recorder(scene: &Scene, size: (u32, u32), video: Option<&Path>) -> (Recorder, Log) {
-    let rec = Recorder::new(scene, scene.ids.broadcast, size, 30, video, None).unwrap();
+fn logging_recorder(scene: &Scene, size: (u32, u32), fps: u32, video: Option<&Path>) -> (Recorder, Log) {
+    let rec = Recorder::new(scene, scene.ids.broadcast, size, fps, video, None).unwrap();
     let mut rec = rec.tracking(scene).unwrap();
     let log: Log = Rc::default();
     let sink = log.clone();
@@ -133,7 +136,7 @@ fn fling(table: Table, ball: BallKind, to: Vector3<f64>, elevation_deg: f64, fac
     let heading = (to - from).xy().normalize() * elevation.cos();
     scene.place_ball(0, from).unwrap();
     scene.set_ball_velocity(0, Vector3::new(heading.x, heading.y, elevation.sin()) * speed);
-    let (mut rec, log) = logging_recorder(&scene, SEEING, None);
+    let (mut rec, log) = logging_recorder(&scene, SEEING, 30, None);
     rec.set_caption(vec![
         "throw 1".into(),
         "6 cups left".into(),
@@ -185,7 +188,7 @@ fn a_flung_ball_stays_in_frame_on_either_table() {
 
 /// A two-throw game on the seed table, recorded: in every frame the ball
 /// in the hand and a ball in flight or rolling are in frame, and the MP4
-/// holds every frame at 30 per simulated second. (The regulation rack is
+/// holds every frame, one per 1/15 s simulated. (The regulation rack is
 /// out of the swing's reach: a game there throws nothing; the flings above
 /// cover its flights.)
 #[test]
@@ -197,7 +200,7 @@ fn a_game_video_keeps_the_ball_in_frame_and_holds_every_frame() {
         .with_camera()
         .unwrap();
     let mut brain = player(BallKind::Seed, layout, Planner::Model).unwrap();
-    let (rec, log) = logging_recorder(world.truth(), SMALL, Some(&video));
+    let (rec, log) = logging_recorder(world.truth(), SMALL, FPS, Some(&video));
     let r = game::game(&mut world, brain.as_mut(), Planner::Model, 1, 2, Some(rec)).unwrap();
     eprintln!("{}", r.to_text());
     assert_eq!(r.throws, 2);
@@ -207,15 +210,19 @@ fn a_game_video_keeps_the_ball_in_frame_and_holds_every_frame() {
     let moving = |s: &Sighting| {
         let before = seen.iter().find(|b| b.ball == s.ball && b.frame + 1 == s.frame);
         let d = before.map_or(0.0, |b| (s.pos - b.pos).norm());
-        d * 30.0 > 0.05 && d < 0.3
+        d * FPS as f64 > 0.05 && d < 0.6
     };
     let watched: Vec<&Sighting> = seen.iter().filter(|s| s.held || moving(s)).collect();
     let thrown = watched.iter().filter(|s| !s.held && s.pos.z > 0.3).count();
-    assert!(thrown > 20, "{thrown} frames of a ball in flight");
+    eprintln!(
+        "{frames} frames, {} with a held or moving ball, {thrown} in flight",
+        watched.len()
+    );
+    assert!(thrown >= 10, "{thrown} frames of a ball in flight");
     let out: Vec<&Sighting> = watched.iter().copied().filter(|s| !s.in_safe_part()).collect();
     assert!(out.is_empty(), "out of frame\n{}", report(&out));
     assert!(seen.iter().all(|s| s.caption.is_some()), "every frame captioned");
-    let expected = (r.sim_time_s * 30.0).round() as usize;
+    let expected = (r.sim_time_s * FPS as f64).round() as usize;
     assert!(frames.abs_diff(expected) <= 2, "{frames} frames for {expected}");
     let probe = common::probe_video(&video, "nb_read_frames,width,height");
     let stream = &probe["streams"][0];
