@@ -18,9 +18,9 @@ pub struct SweepArgs {
     /// Whole games instead (`beerpong game`), up to --max-throws each.
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
     games: Option<u64>,
-    /// Most throws of a game [default: 30]. (An `Option`: clap does not
-    /// apply `requires` to a default value.)
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=200), requires = "games")]
+    /// Most throws of a game [default: 30]. (An `Option`, checked in
+    /// [`sweep`]: clap's `requires` does not hold inside the group.)
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=200))]
     max_throws: Option<u64>,
     /// Re-rack a game's cups left when this many are left (as `game
     /// --rerack`, e.g. 6,3).
@@ -57,6 +57,9 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<()> {
     }
     if !a.rerack.is_empty() {
         return Err(Usage("--rerack re-racks games: it needs --games".into()).into());
+    }
+    if a.max_throws.is_some() {
+        return Err(Usage("--max-throws limits games: it needs --games".into()).into());
     }
     check_outputs(&[a.out.as_deref()], &[])?;
     let episodes = a.episodes.unwrap_or(0) as usize;
@@ -102,7 +105,11 @@ fn sweep_games(a: &SweepArgs, games: usize) -> anyhow::Result<()> {
         }
         bar.inc(1);
     };
-    let (base, jobs, max) = (a.base.seed_base, a.jobs as usize, a.max_throws.unwrap_or(30) as usize);
+    let (base, jobs, max) = (
+        a.base.seed_base,
+        a.jobs as usize,
+        a.max_throws.unwrap_or(30) as usize,
+    );
     let lines = game_sweep::run(&setup(a), base, &indices, jobs, max, &reracks, &on_done)?;
     bar.finish_and_clear();
     if let Some(f) = file {
