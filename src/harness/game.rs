@@ -36,12 +36,21 @@ pub struct Outcome {
     pub t: f64,
     /// The cup it came to rest in.
     pub landed_cup: Option<usize>,
-    /// Where it first came down through a cup rim's height (x, y).
+    /// Where it first came down through a cup rim's height (x, y), or, if
+    /// it bounced before that off something at about the rims' height (a
+    /// rim: it never came down through it there), where it bounced.
     pub crossing: Option<[f64; 2]>,
     /// Every cup's rim centre at the release (taken cups included).
     #[serde(skip)]
     rims: Vec<Vector3<f64>>,
+    /// Whether it was coming down at the last step.
+    #[serde(skip)]
+    falling: bool,
 }
+
+/// Height above the rims within which a ball's bounce is one off a rim
+/// (or a cup's top): more than any ball's radius.
+const RIM_BOUNCE_BAND: f64 = 0.06;
 
 /// A re-rack of a game (ground truth).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -59,6 +68,22 @@ pub struct RerackLine {
 }
 
 impl Outcome {
+    /// One step of the ball from `before` to `p`: where it first comes
+    /// down through the rims' height `rim_z`, or bounces back up off
+    /// something just above it before that (a rim: it would otherwise be
+    /// "seen down" only far beyond).
+    fn note_descent(&mut self, before: &Vector3<f64>, p: &Vector3<f64>, rim_z: f64) {
+        if self.crossing.is_none() && before.z >= rim_z && p.z < rim_z {
+            let c = before + (p - before) * ((before.z - rim_z) / (before.z - p.z));
+            self.crossing = Some([c.x, c.y]);
+        }
+        let rising = p.z > before.z;
+        if self.crossing.is_none() && self.falling && rising && before.z < rim_z + RIM_BOUNCE_BAND {
+            self.crossing = Some([before.x, before.y]);
+        }
+        self.falling = p.z < before.z;
+    }
+
     /// For the video: "in cup 4", "missed: 23 mm off cup 5" (from the
     /// nearest cup standing at the release), "missed".
     fn result(&self) -> String {
@@ -166,6 +191,7 @@ impl<'w> Referee<'w> {
                 landed_cup: None,
                 crossing: None,
                 rims,
+                falling: false,
             });
             self.update_caption();
         }
@@ -201,10 +227,7 @@ impl<'w> Referee<'w> {
         );
         let outcome = self.outcomes.last_mut().expect("a loose ball was released");
         let rim_z = outcome.rims.iter().map(|r| r.z).fold(0.0, f64::max);
-        if outcome.crossing.is_none() && before.z >= rim_z && p.z < rim_z {
-            let c = before + (p - before) * ((before.z - rim_z) / (before.z - p.z));
-            outcome.crossing = Some([c.x, c.y]);
-        }
+        outcome.note_descent(&before, &p, rim_z);
         let still = if (p - before).norm() / dt < SETTLE_SPEED {
             still + dt
         } else {
@@ -500,7 +523,34 @@ mod tests {
                 Vector3::new(1.58, 0.0, -4.89),
                 Vector3::new(1.58, 0.09, 0.11),
             ],
+            falling: false,
         }
+    }
+
+    #[test]
+    fn the_landing_is_where_the_ball_comes_down_through_the_rims_or_bounces_off_one() {
+        let v = Vector3::new;
+        let path = |o: &mut Outcome, points: &[Vector3<f64>]| {
+            for w in points.windows(2) {
+                o.note_descent(&w[0], &w[1], 0.11);
+            }
+        };
+        // Down through the rims' height between two steps: interpolated.
+        let mut o = outcome(None, None);
+        path(&mut o, &[v(1.40, 0.0, 0.30), v(1.45, 0.0, 0.15), v(1.50, 0.0, 0.07)]);
+        assert_eq!(o.crossing, Some([1.475, 0.0]));
+        // Off a rim top 2.5 cm above it: where it bounced, not where it
+        // later came down far beyond.
+        let mut o = outcome(None, None);
+        path(
+            &mut o,
+            &[v(1.5, 0.0, 0.3), v(1.55, 0.0, 0.135), v(1.57, 0.0, 0.2), v(1.9, 0.0, 0.05)],
+        );
+        assert_eq!(o.crossing, Some([1.55, 0.0]));
+        // Rising after the release is no bounce.
+        let mut o = outcome(None, None);
+        path(&mut o, &[v(0.3, 0.0, 0.12), v(0.35, 0.0, 0.15), v(0.4, 0.0, 0.16)]);
+        assert_eq!(o.crossing, None);
     }
 
     #[test]
