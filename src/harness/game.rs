@@ -537,19 +537,30 @@ mod tests {
         };
         // Down through the rims' height between two steps: interpolated.
         let mut o = outcome(None, None);
-        path(&mut o, &[v(1.40, 0.0, 0.30), v(1.45, 0.0, 0.15), v(1.50, 0.0, 0.07)]);
+        path(
+            &mut o,
+            &[v(1.40, 0.0, 0.30), v(1.45, 0.0, 0.15), v(1.50, 0.0, 0.07)],
+        );
         assert_eq!(o.crossing, Some([1.475, 0.0]));
         // Off a rim top 2.5 cm above it: where it bounced, not where it
         // later came down far beyond.
         let mut o = outcome(None, None);
         path(
             &mut o,
-            &[v(1.5, 0.0, 0.3), v(1.55, 0.0, 0.135), v(1.57, 0.0, 0.2), v(1.9, 0.0, 0.05)],
+            &[
+                v(1.5, 0.0, 0.3),
+                v(1.55, 0.0, 0.135),
+                v(1.57, 0.0, 0.2),
+                v(1.9, 0.0, 0.05),
+            ],
         );
         assert_eq!(o.crossing, Some([1.55, 0.0]));
         // Rising after the release is no bounce.
         let mut o = outcome(None, None);
-        path(&mut o, &[v(0.3, 0.0, 0.12), v(0.35, 0.0, 0.15), v(0.4, 0.0, 0.16)]);
+        path(
+            &mut o,
+            &[v(0.3, 0.0, 0.12), v(0.35, 0.0, 0.15), v(0.4, 0.0, 0.16)],
+        );
         assert_eq!(o.crossing, None);
     }
 
