@@ -87,11 +87,12 @@ pub fn rack_as_seen(seen: &[DetectedCup]) -> Vec<Vector3<f64>> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::brain::vision::DetectedCup;
 
-    fn rim(x: f64, y: f64) -> DetectedCup {
+    /// A rim seen at (x, y), 11 cm up (also for `brain::rack`'s tests).
+    pub(crate) fn rim(x: f64, y: f64) -> DetectedCup {
         DetectedCup {
             rim_centre: Vector3::new(x, y, 0.11),
             pixel: [0.0; 2],

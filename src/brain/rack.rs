@@ -151,14 +151,7 @@ impl RackMemory {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn rim(x: f64, y: f64) -> DetectedCup {
-        DetectedCup {
-            rim_centre: Vector3::new(x, y, 0.11),
-            pixel: [0.0; 2],
-            radius_px: 10.0,
-        }
-    }
+    use crate::brain::perception::tests::rim;
 
     /// The seed's 3-2-1 rack, as told.
     fn six() -> RackMemory {

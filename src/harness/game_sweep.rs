@@ -2,16 +2,14 @@
 //! lines, summarized (`summarize` reads them back) with the throws it took
 //! to clear the rack and the hit rate by throw index.
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::harness::game::{self, GameReport};
 use crate::harness::sensitivity::wilson;
-use crate::harness::sweep::{Setup, episode_seed};
+use crate::harness::sweep::{Setup, episode_seed, on_threads};
 use crate::world::World;
 use crate::world::rerack::Reracks;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// One game of a sweep: its report, or the error that ended it.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -37,40 +35,30 @@ pub fn run(
     reracks: &Reracks,
     on_done: &(dyn Fn(&GameLine) + Sync),
 ) -> Result<Vec<GameLine>> {
-    let next = AtomicUsize::new(0);
-    let lines = Mutex::new(Vec::with_capacity(indices.len()));
-    std::thread::scope(|s| -> Result<()> {
-        let handles: Vec<_> = (0..jobs.clamp(1, indices.len().max(1)))
-            .map(|_| {
-                s.spawn(|| -> Result<()> {
-                    let mut world =
-                        World::load_layout(setup.ball, setup.layout, setup.world.clone())?.with_camera()?;
-                    let mut brain = crate::brain::player(setup.ball, setup.layout, setup.planner)?;
-                    while let Some(&index) = indices.get(next.fetch_add(1, Ordering::Relaxed)) {
-                        let (seed, _) = episode_seed(seed_base, index, 1);
-                        let (brain, planner) = (brain.as_mut(), setup.planner);
-                        let played = game::game(&mut world, brain, planner, seed, max_throws, reracks, None);
-                        let line = GameLine {
-                            index,
-                            seed,
-                            error: played.as_ref().err().map(|e| e.to_string()),
-                            report: played.ok(),
-                        };
-                        on_done(&line);
-                        lines.lock().unwrap_or_else(|p| p.into_inner()).push(line);
-                    }
-                    Ok(())
-                })
-            })
-            .collect();
-        for h in handles {
-            h.join().map_err(|_| Error::WorkerPanicked)??;
+    let make = || -> Result<_> {
+        let world = World::load_layout(setup.ball, setup.layout, setup.world.clone())?.with_camera()?;
+        let brain = crate::brain::player(setup.ball, setup.layout, setup.planner)?;
+        Ok((world, brain))
+    };
+    let work = |(world, brain): &mut (World, Box<dyn crate::brain::Brain + Send>), index: usize| {
+        let (seed, _) = episode_seed(seed_base, index, 1);
+        let played = game::game(
+            world,
+            brain.as_mut(),
+            setup.planner,
+            seed,
+            max_throws,
+            reracks,
+            None,
+        );
+        GameLine {
+            index,
+            seed,
+            error: played.as_ref().err().map(|e| e.to_string()),
+            report: played.ok(),
         }
-        Ok(())
-    })?;
-    let mut lines = lines.into_inner().unwrap_or_else(|p| p.into_inner());
-    lines.sort_by_key(|l| l.index);
-    Ok(lines)
+    };
+    on_threads(indices, jobs, make, work, on_done, |l| l.index)
 }
 
 /// Whether a JSON line is a game's (it has a throw log or names a game seed).

@@ -221,6 +221,44 @@ pub struct Setup {
     pub planner: Planner,
 }
 
+/// Runs `work` on each of `indices` on `jobs` threads, each with its own
+/// state from `make` (a world and a brain, loaded once per thread);
+/// `on_done` sees each line as it comes; the lines are returned in the
+/// order of their `index_of`.
+pub fn on_threads<S, L: Send>(
+    indices: &[usize],
+    jobs: usize,
+    make: impl Fn() -> Result<S> + Sync,
+    work: impl Fn(&mut S, usize) -> L + Sync,
+    on_done: &(dyn Fn(&L) + Sync),
+    index_of: impl Fn(&L) -> usize,
+) -> Result<Vec<L>> {
+    let next = AtomicUsize::new(0);
+    let lines = Mutex::new(Vec::with_capacity(indices.len()));
+    std::thread::scope(|s| -> Result<()> {
+        let handles: Vec<_> = (0..jobs.clamp(1, indices.len().max(1)))
+            .map(|_| {
+                s.spawn(|| -> Result<()> {
+                    let mut state = make()?;
+                    while let Some(&index) = indices.get(next.fetch_add(1, Ordering::Relaxed)) {
+                        let line = work(&mut state, index);
+                        on_done(&line);
+                        lines.lock().unwrap_or_else(|p| p.into_inner()).push(line);
+                    }
+                    Ok(())
+                })
+            })
+            .collect();
+        for h in handles {
+            h.join().map_err(|_| Error::WorkerPanicked)??;
+        }
+        Ok(())
+    })?;
+    let mut lines = lines.into_inner().unwrap_or_else(|p| p.into_inner());
+    lines.sort_by_key(index_of);
+    Ok(lines)
+}
+
 /// Runs the episodes `indices` of `setup` on `jobs` threads; `on_done` sees
 /// each line.
 pub fn run(
@@ -236,55 +274,35 @@ pub fn run(
         ref world,
         planner,
     } = *setup;
-    let next = AtomicUsize::new(0);
-    let lines = Mutex::new(Vec::with_capacity(indices.len()));
-    let jobs = jobs.clamp(1, indices.len().max(1));
-    std::thread::scope(|s| -> Result<()> {
-        let handles: Vec<_> = (0..jobs)
-            .map(|_| {
-                s.spawn(|| -> Result<()> {
-                    let mut world = World::load_layout(ball, layout, world.clone())?.with_camera()?;
-                    let mut brain = crate::brain::player(ball, world.truth().layout, planner)?;
-                    loop {
-                        let k = next.fetch_add(1, Ordering::Relaxed);
-                        let Some(&index) = indices.get(k) else {
-                            return Ok(());
-                        };
-                        let (seed, target) = episode_seed(seed_base, index, world.truth().ids.cups.len());
-                        let line = match play::play(&mut world, brain.as_mut(), planner, seed, target, None) {
-                            Ok(r) => EpisodeLine::from_report(index, layout, &r),
-                            Err(e) => EpisodeLine {
-                                index,
-                                seed,
-                                target,
-                                ball,
-                                planner,
-                                table: Some(layout.table),
-                                rack: Some(layout.rack),
-                                hit: None,
-                                landed_cup: None,
-                                miss_m: None,
-                                wall_time_s: None,
-                                sim_time_s: None,
-                                step_share: None,
-                                error: Some(e.to_string()),
-                                world: world.drawn().cloned(),
-                            },
-                        };
-                        on_done(&line);
-                        lines.lock().unwrap_or_else(|p| p.into_inner()).push(line);
-                    }
-                })
-            })
-            .collect();
-        for h in handles {
-            h.join().map_err(|_| Error::WorkerPanicked)??;
+    let make = || -> Result<_> {
+        let w = World::load_layout(ball, layout, world.clone())?.with_camera()?;
+        let brain = crate::brain::player(ball, w.truth().layout, planner)?;
+        Ok((w, brain))
+    };
+    let work = |(world, brain): &mut (World, Box<dyn crate::brain::Brain + Send>), index: usize| {
+        let (seed, target) = episode_seed(seed_base, index, world.truth().ids.cups.len());
+        match play::play(world, brain.as_mut(), planner, seed, target, None) {
+            Ok(r) => EpisodeLine::from_report(index, layout, &r),
+            Err(e) => EpisodeLine {
+                index,
+                seed,
+                target,
+                ball,
+                planner,
+                table: Some(layout.table),
+                rack: Some(layout.rack),
+                hit: None,
+                landed_cup: None,
+                miss_m: None,
+                wall_time_s: None,
+                sim_time_s: None,
+                step_share: None,
+                error: Some(e.to_string()),
+                world: world.drawn().cloned(),
+            },
         }
-        Ok(())
-    })?;
-    let mut lines = lines.into_inner().unwrap_or_else(|p| p.into_inner());
-    lines.sort_by_key(|l| l.index);
-    Ok(lines)
+    };
+    on_threads(indices, jobs, make, work, on_done, |l| l.index)
 }
 
 /// Hit rate overall and per cup, misses, failures.
