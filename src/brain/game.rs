@@ -3,10 +3,7 @@
 //! again until no cup is left or the throws are spent. Everything here
 //! comes from the camera and the robot's own model.
 
-use crate::brain::perception::CameraFrame;
-use crate::brain::runner::Runner;
-use crate::brain::vision::{DetectorConfig, PinholeCamera, detect_balls};
-use crate::error::Result;
+use crate::brain::observe::SeenFlight;
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -22,6 +19,8 @@ pub struct ThrowRecord {
     pub aimed: [f64; 3],
     /// Where its camera saw the ball pass the rim's height, if it did.
     pub observed: Option<[f64; 2]>,
+    /// How it saw the flight.
+    pub seen: Option<SeenFlight>,
     /// Its clock at the planned release (s).
     pub release_time: f64,
 }
@@ -114,99 +113,6 @@ impl Residual {
         let (u, n, d) = throw_frame(rim);
         rim - (u * self.along + n * self.across) * d
     }
-}
-
-/// Watches the ball come down with the overhead camera: frames from
-/// shortly ahead of the planned pass through the rim's height (`path`, the
-/// planned flight from the release at `release_time`, 1 ms a point) until
-/// shortly after, each with the ball's blob nearest where the plan puts it.
-/// The flight seen is fitted as the planned one moved by a horizontal
-/// offset and late or early by a time shift (the release's own jitter):
-/// for each shift of −15..15 ms (the plan's 1 ms points), every sighting is
-/// placed at the height the shifted plan gives it and the offsets averaged;
-/// the shift whose offsets agree best wins. Returns the planned crossing
-/// moved by that offset, or `None` if the camera found the ball in fewer
-/// than 3 frames. (A 3-D offset, fitted to the sightings' rays, is
-/// ill-conditioned: the rays from a camera 2 m up are nearly parallel; it
-/// was tried and measured worse, 6 mm against 2 mm.)
-pub fn watch_descent(
-    runner: &mut Runner,
-    camera: &PinholeCamera,
-    path: &[Vector3<f64>],
-    release_time: f64,
-    rim_z: f64,
-    radius: f64,
-) -> Result<Option<[f64; 2]>> {
-    let Some(cross) = path.windows(2).position(|w| w[0].z >= rim_z && w[1].z < rim_z) else {
-        return Ok(None);
-    };
-    let (step, frames, before) = (0.004, 10usize, 0.03);
-    let start = release_time + cross as f64 * 1e-3 - before;
-    let now = runner.sense().time;
-    if start > now {
-        runner.wait(start - now)?;
-    }
-    let mut sightings = Vec::new();
-    for _ in 0..frames {
-        let t = runner.sense().time;
-        let i = ((t - release_time) / 1e-3).round().max(0.0) as usize;
-        if let Some(planned) = path.get(i)
-            && let Some(centroid) = sight(runner, camera, planned, radius)?
-        {
-            sightings.push((i as i64, centroid));
-        }
-        runner.wait(step)?;
-    }
-    if sightings.len() < 3 {
-        return Ok(None);
-    }
-    let fit = |shift: i64| -> Option<(f64, nalgebra::Vector2<f64>)> {
-        let offsets: Vec<_> = sightings
-            .iter()
-            .map(|&(i, c)| {
-                let p = path.get(usize::try_from(i + shift).ok()?)?;
-                let seen = camera.locate_sphere(c, radius, p.z).ok()?;
-                Some(seen.xy() - p.xy())
-            })
-            .collect::<Option<_>>()?;
-        let mean = offsets.iter().sum::<nalgebra::Vector2<f64>>() / offsets.len() as f64;
-        Some((offsets.iter().map(|o| (o - mean).norm_squared()).sum(), mean))
-    };
-    let best = (-15..=15).filter_map(fit).min_by(|a, b| a.0.total_cmp(&b.0));
-    Ok(best.map(|(_, offset)| {
-        let c = path[cross].xy() + offset;
-        [c.x, c.y]
-    }))
-}
-
-/// The ball's silhouette centroid in one frame: the yellow blob nearest
-/// where the camera would see the planned position, within 40 px.
-fn sight(
-    runner: &mut Runner,
-    camera: &PinholeCamera,
-    planned: &Vector3<f64>,
-    radius: f64,
-) -> Result<Option<[f64; 2]>> {
-    let Some(expected) = camera.sphere_centroid(planned, radius) else {
-        return Ok(None);
-    };
-    let frame = CameraFrame {
-        image: runner.capture(camera.width, camera.height)?,
-        camera: camera.clone(),
-        render_ms: 0.0,
-    };
-    // The table-top detector sets a flying ball aside (wrong size for the
-    // table); every yellow blob is looked at.
-    let dets = detect_balls(&frame.image, camera, radius, 0.0, &DetectorConfig::default());
-    let distance = |c: [f64; 2]| (c[0] - expected[0]).hypot(c[1] - expected[1]);
-    let nearest = dets
-        .balls
-        .iter()
-        .map(|d| d.blob.centroid)
-        .chain(dets.rejected.iter().map(|(b, _)| b.centroid))
-        .filter(|c| distance(*c) < 40.0)
-        .min_by(|a, b| distance(*a).total_cmp(&distance(*b)));
-    Ok(nearest)
 }
 
 #[cfg(test)]

@@ -12,6 +12,7 @@ pub mod kinematics;
 pub mod knowledge;
 pub mod latency;
 pub mod limits;
+pub mod observe;
 pub mod perception;
 pub mod pick;
 pub mod rack;
@@ -29,7 +30,9 @@ use crate::brain::perception::CameraFrame;
 use crate::brain::pick::{PickConfig, PickPlan};
 use crate::brain::rack::{RackMemory, RackView};
 use crate::brain::runner::Runner;
-use crate::brain::throw::{Belief, ModelPlanner, Planner, SeedPlanner, ThrowConfig, ThrowPlan, ThrowPlanner};
+use crate::brain::throw::{
+    Belief, ModelPlanner, Planner, SeedPlanner, ThrowConfig, ThrowPlan, ThrowPlanner, nominal_release,
+};
 use crate::brain::twin::Twin;
 use crate::brain::vision::{CupConfig, DetectedCup, PinholeCamera};
 use crate::error::Result;
@@ -337,16 +340,23 @@ impl<T: ThrowPlanner> Player<T> {
             let (rim, aimed) = (cups[target], belief.cups[target]);
             self.execute(runner, plan, &belief, log)?;
             let t = log.release_time.unwrap_or(f64::NAN);
-            let r = self.knowledge.ball.radius();
-            let observed = game::watch_descent(runner, &camera, &log.planned_path, t, aimed.z, r)?;
-            if let Some(seen) = observed {
+            let planned = log.throw.as_ref().map(|p| nominal_release(&p.swing, &belief));
+            let watched = match planned {
+                Some(planned) => {
+                    let flight = &self.knowledge.flight;
+                    observe::watch_landing(runner, &camera, flight, &planned, &log.planned_path, t, aimed.z)?
+                }
+                None => None,
+            };
+            if let Some((seen, _)) = watched {
                 log.residual.learn(&aimed, seen);
             }
             log.throws.push(game::ThrowRecord {
                 target,
                 rim: rim.into(),
                 aimed: aimed.into(),
-                observed,
+                observed: watched.map(|w| w.0),
+                seen: watched.map(|w| w.1),
                 release_time: t,
             });
             // The ball settles, the cup (if hit) is taken away, the ball

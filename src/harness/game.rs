@@ -5,6 +5,7 @@
 //! the ball boy put the ball back on the robot's side.
 
 use crate::brain::game::{RerackSeen, ThrowRecord};
+use crate::brain::observe::SeenFlight;
 use crate::brain::throw::Planner;
 use crate::brain::{Brain, Goal};
 use crate::error::Result;
@@ -321,6 +322,10 @@ pub struct ThrowLine {
     pub miss_m: Option<f64>,
     /// Where the robot's camera saw it pass the rim's height.
     pub observed_landing: Option<[f64; 2]>,
+    /// How the camera saw the flight: frames, those kept as free flight,
+    /// the fit's RMS error (px) and drag factor.
+    #[serde(default)]
+    pub observed_fit: Option<SeenFlight>,
     /// Where it truly did (ground truth).
     pub landing: Option<[f64; 2]>,
     /// The target's true rim centre (x, y) at the release: what `landing`
@@ -495,6 +500,7 @@ fn line(t: &ThrowRecord, outcomes: &[Outcome]) -> ThrowLine {
         landed_cup: o.and_then(|o| o.landed_cup),
         miss_m: miss,
         observed_landing: t.observed,
+        observed_fit: t.seen,
         landing: o.and_then(|o| o.crossing),
         target_rim: o.and_then(rim).map(|r| [r.x, r.y]),
     }

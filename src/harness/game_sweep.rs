@@ -206,6 +206,7 @@ mod tests {
                 landed_cup: h.then_some(0),
                 miss_m: Some(0.01),
                 observed_landing: None,
+                observed_fit: None,
                 landing: None,
                 target_rim: None,
             })

@@ -1,0 +1,636 @@
+//! Watching a throw: the overhead camera's sightings of the ball in free
+//! flight, and the flight fitted to them.
+//!
+//! One camera cannot tell how far away a ball is from one frame: its rays
+//! from 2 m up are nearly parallel, and a ball 4 cm nearer the camera
+//! images where one 2 cm farther along would. Over a flight it can:
+//! gravity is known, so the heights the ball must have had at the frames'
+//! times pin the depth. The fit is the flight model's (the robot's nominal
+//! gravity and drag law) from a release state it does not know exactly
+//! (the gripper lets go late or early, the hand pushes) and with a drag
+//! scale it does not know (the ball's real drag and the air's density),
+//! least squares on the sightings' pixel errors, with the plan as a weak
+//! prior. Sightings are taken in time order from high above the rims and
+//! kept while the flight fitted so far explains them: the first one that
+//! leaves it is where the ball hit something (a rim), and it and the rest
+//! are not free flight.
+
+use crate::brain::ballistics::{BallState, FlightModel};
+use crate::brain::perception::CameraFrame;
+use crate::brain::runner::Runner;
+use crate::brain::vision::{DetectorConfig, PinholeCamera, detect_balls};
+use crate::error::Result;
+use nalgebra::{DMatrix, DVector, Vector3};
+
+/// The ball's silhouette centroid in one frame, `t` seconds after the
+/// planned release.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sighting {
+    pub t: f64,
+    pub centroid: [f64; 2],
+}
+
+/// Time between the frames it watches with (s): a 167 Hz camera.
+pub const FRAME_STEP: f64 = 0.006;
+/// It watches until this long after the planned pass through the rims'
+/// height (s).
+const WATCH_AFTER: f64 = 0.012;
+/// How far from where the plan puts it a blob may be and still be the
+/// ball (px): a throw 10 cm off its plan at 1.3 m from the camera.
+const GATE_PX: f64 = 60.0;
+
+/// Frames of the flight from when the planned ball is in view until just
+/// after it would pass the rims' height (`path`: the planned flight from
+/// the release at `release_time`, 1 ms a point), each with the blob
+/// nearest where the plan puts the ball.
+pub fn watch_flight(
+    runner: &mut Runner,
+    camera: &PinholeCamera,
+    path: &[Vector3<f64>],
+    release_time: f64,
+    rim_z: f64,
+    radius: f64,
+) -> Result<Vec<Sighting>> {
+    let Some(cross) = path.windows(2).position(|w| w[0].z >= rim_z && w[1].z < rim_z) else {
+        return Ok(Vec::new());
+    };
+    let Some(first) = path.iter().position(|p| in_view(camera, p, radius)) else {
+        return Ok(Vec::new());
+    };
+    let (start, end) = (first as f64 * 1e-3, cross as f64 * 1e-3 + WATCH_AFTER);
+    let now = runner.sense().time - release_time;
+    if start > now {
+        runner.wait(start - now)?;
+    }
+    let mut sightings = Vec::new();
+    loop {
+        let t = runner.sense().time - release_time;
+        if t > end {
+            break;
+        }
+        let i = (t / 1e-3).round().max(0.0) as usize;
+        if let Some(planned) = path.get(i)
+            && let Some(centroid) = sight(runner, camera, planned, radius)?
+        {
+            sightings.push(Sighting { t, centroid });
+        }
+        runner.wait(FRAME_STEP)?;
+    }
+    Ok(sightings)
+}
+
+/// Whether a ball at `p` images wholly inside the frame.
+fn in_view(camera: &PinholeCamera, p: &Vector3<f64>, radius: f64) -> bool {
+    let Some([u, v]) = camera.sphere_centroid(p, radius) else {
+        return false;
+    };
+    let margin = camera.focal * radius / (camera.position - p).norm() + 2.0;
+    (margin..camera.width as f64 - margin).contains(&u)
+        && (margin..camera.height as f64 - margin).contains(&v)
+}
+
+/// The ball's silhouette centroid in one frame: the yellow blob nearest
+/// where the camera would see the planned position, within [`GATE_PX`].
+fn sight(
+    runner: &mut Runner,
+    camera: &PinholeCamera,
+    planned: &Vector3<f64>,
+    radius: f64,
+) -> Result<Option<[f64; 2]>> {
+    let Some(expected) = camera.sphere_centroid(planned, radius) else {
+        return Ok(None);
+    };
+    let frame = CameraFrame {
+        image: runner.capture(camera.width, camera.height)?,
+        camera: camera.clone(),
+        render_ms: 0.0,
+    };
+    // The table-top detector sets a flying ball aside (wrong size for the
+    // table); every yellow blob is looked at.
+    let dets = detect_balls(&frame.image, camera, radius, 0.0, &DetectorConfig::default());
+    let distance = |c: [f64; 2]| (c[0] - expected[0]).hypot(c[1] - expected[1]);
+    let nearest = dets
+        .balls
+        .iter()
+        .map(|d| d.blob.centroid)
+        .chain(dets.rejected.iter().map(|(b, _)| b.centroid))
+        .filter(|c| distance(*c) < GATE_PX)
+        .min_by(|a, b| distance(*a).total_cmp(&distance(*b)));
+    Ok(nearest)
+}
+
+/// How well it believes it knows what it fits, before it has seen the
+/// flight: priors of the least squares, one standard deviation each.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FitPriors {
+    /// A centroid's error (px): the blob's edge pixels under image noise.
+    pub pixel: f64,
+    /// The release position (m) and velocity (m/s) against the plan's: the
+    /// gripper's release jitter (tens of ms at 4 m/s) and the swing's
+    /// tracking error.
+    pub position: f64,
+    pub velocity: f64,
+    /// The drag against the nominal, as a factor (the world's drag
+    /// coefficient and air density ranges).
+    pub drag: f64,
+}
+
+impl Default for FitPriors {
+    fn default() -> Self {
+        FitPriors {
+            pixel: 0.5,
+            position: 0.1,
+            velocity: 0.5,
+            drag: 1.0,
+        }
+    }
+}
+
+/// A sighting that does not follow the flight fitted so far by more than
+/// this (px) is not free flight. The rendered ball's centroid errs by
+/// about 0.06 px RMS (measured on the fits of a ten-cup game).
+const LEAVES_PX: f64 = 1.0;
+/// A sighting near the rims joins the free flight within this many times
+/// the sure sightings' RMS error, and never needs to be nearer than
+/// [`JOINS_MIN_PX`]: a ball grazing a rim leaves its flight by less than
+/// a pixel at first, and once joined drags the fit.
+const JOINS_RMS: f64 = 5.0;
+const JOINS_MIN_PX: f64 = 0.3;
+/// Sightings with the ball this long before the planned pass through the
+/// rims' height (s) are free flight whatever they show: the ball is then
+/// more than 10 cm above the rims.
+const SURELY_FREE: f64 = 0.04;
+/// Sightings needed for a fit.
+const MIN_SIGHTINGS: usize = 6;
+
+/// How a throw's flight was seen (for the logs and reports).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SeenFlight {
+    /// Frames that found the ball, and of them those kept as free flight.
+    pub frames: usize,
+    pub kept: usize,
+    /// RMS of the kept sightings' errors against the fitted flight (px).
+    pub rms_px: f64,
+    /// The fitted drag as a factor of the nominal.
+    pub drag: f64,
+}
+
+/// Watches a throw released at `release_time` (the robot's clock) whose
+/// planned release state is `planned` and planned flight `path` (1 ms a
+/// point), and fits its flight: where it came down through `rim_z` and
+/// how it was seen. `None` where too few frames found the ball.
+pub fn watch_landing(
+    runner: &mut Runner,
+    camera: &PinholeCamera,
+    flight: &FlightModel,
+    planned: &BallState,
+    path: &[Vector3<f64>],
+    release_time: f64,
+    rim_z: f64,
+) -> Result<Option<([f64; 2], SeenFlight)>> {
+    let sightings = watch_flight(runner, camera, path, release_time, rim_z, flight.radius)?;
+    let Some(cross) = path.windows(2).position(|w| w[0].z >= rim_z && w[1].z < rim_z) else {
+        return Ok(None);
+    };
+    let fit = fit_flight(
+        camera,
+        flight,
+        planned,
+        &sightings,
+        cross as f64 * 1e-3,
+        &FitPriors::default(),
+    );
+    Ok(fit.and_then(|f| {
+        let seen = SeenFlight {
+            frames: sightings.len(),
+            kept: f.kept,
+            rms_px: f.rms_px,
+            drag: f.drag,
+        };
+        Some((f.crossing(flight, rim_z)?, seen))
+    }))
+}
+
+/// A flight fitted to sightings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlightFit {
+    /// The ball's state at the planned release (for a late release, where
+    /// the ball would have been had it been flying then).
+    pub start: BallState,
+    /// The drag as a factor of the nominal.
+    pub drag: f64,
+    /// RMS of the kept sightings' errors (px).
+    pub rms_px: f64,
+    /// Sightings kept as free flight, and left out after the first that
+    /// left the fit.
+    pub kept: usize,
+    pub left_out: usize,
+}
+
+impl FlightFit {
+    /// Where the fitted flight comes down through height `z`.
+    pub fn crossing(&self, flight: &FlightModel, z: f64) -> Option<[f64; 2]> {
+        let model = with_drag(flight, self.drag);
+        let (c, _) = model.cross_descending(&self.start, z, 1e-3, 3.0)?;
+        Some([c.pos.x, c.pos.y])
+    }
+}
+
+/// Fits the flight to `sightings` (in time order), starting from the
+/// planned release state `planned`, and keeps sightings up to the first
+/// that leaves it after [`SURELY_FREE`] before `cross_t` (the planned pass
+/// through the rims' height, s after release). `None` with fewer than
+/// [`MIN_SIGHTINGS`] free ones.
+pub fn fit_flight(
+    camera: &PinholeCamera,
+    flight: &FlightModel,
+    planned: &BallState,
+    sightings: &[Sighting],
+    cross_t: f64,
+    priors: &FitPriors,
+) -> Option<FlightFit> {
+    let sure = sightings
+        .iter()
+        .take_while(|s| s.t <= cross_t - SURELY_FREE)
+        .count();
+    if sure < MIN_SIGHTINGS {
+        return None;
+    }
+    // High above the rims nothing can deflect the ball, but a frame can
+    // still be wrong (the hand or the other ball in the blob): the worst
+    // is set aside while any leaves the fit.
+    let mut free: Vec<Sighting> = sightings[..sure].to_vec();
+    let mut params = Params::from_state(planned, 1.0);
+    loop {
+        params = least_squares(camera, flight, planned, &free, priors, params)?;
+        let errors = Problem::new(camera, flight, planned, &free, priors).pixel_errors(&params);
+        let (worst, err) = errors
+            .iter()
+            .copied()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(&b.1))?;
+        if err <= LEAVES_PX || free.len() <= MIN_SIGHTINGS {
+            break;
+        }
+        free.remove(worst);
+    }
+    // Later sightings join while the flight fitted so far explains them
+    // as well as it does the sure ones; the first that does not is where
+    // the ball hit something.
+    let errors = Problem::new(camera, flight, planned, &free, priors).pixel_errors(&params);
+    let rms = (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt();
+    let leaves = (JOINS_RMS * rms).clamp(JOINS_MIN_PX, LEAVES_PX);
+    let mut next = sure;
+    while next < sightings.len() {
+        let one = Problem::new(camera, flight, planned, &sightings[next..=next], priors);
+        if one.pixel_errors(&params)[0] > leaves {
+            break;
+        }
+        free.push(sightings[next]);
+        params = least_squares(camera, flight, planned, &free, priors, params)?;
+        next += 1;
+    }
+    let kept = free.len();
+    if kept < MIN_SIGHTINGS {
+        return None;
+    }
+    let errors = Problem::new(camera, flight, planned, &free, priors).pixel_errors(&params);
+    log::debug!(
+        "flight fit: {} of {} sightings, errors (px) {errors:.2?}",
+        kept,
+        sightings.len()
+    );
+    let rms_px = (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt();
+    Some(FlightFit {
+        start: params.state(planned),
+        drag: params.drag,
+        rms_px,
+        kept,
+        left_out: sightings.len() - kept,
+    })
+}
+
+/// The fitted unknowns: the release position and velocity, and the drag
+/// factor.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Params {
+    pos: Vector3<f64>,
+    vel: Vector3<f64>,
+    drag: f64,
+}
+
+const N_PARAMS: usize = 7;
+
+impl Params {
+    fn from_state(s: &BallState, drag: f64) -> Params {
+        Params {
+            pos: s.pos,
+            vel: s.vel,
+            drag,
+        }
+    }
+
+    fn get(&self, k: usize) -> f64 {
+        match k {
+            0..3 => self.pos[k],
+            3..6 => self.vel[k - 3],
+            _ => self.drag,
+        }
+    }
+
+    fn with(mut self, k: usize, v: f64) -> Params {
+        match k {
+            0..3 => self.pos[k] = v,
+            3..6 => self.vel[k - 3] = v,
+            _ => self.drag = v,
+        }
+        self
+    }
+
+    /// The ball's state (its spin as planned: the camera cannot see it).
+    fn state(&self, planned: &BallState) -> BallState {
+        BallState {
+            pos: self.pos,
+            vel: self.vel,
+            omega: planned.omega,
+        }
+    }
+}
+
+/// The flight model with its drag (air and viscous) scaled by `k`.
+fn with_drag(flight: &FlightModel, k: f64) -> FlightModel {
+    FlightModel {
+        blunt_drag: flight.blunt_drag * k,
+        viscosity: flight.viscosity * k,
+        ..*flight
+    }
+}
+
+/// The least-squares problem: whitened residuals of the sightings and the
+/// priors.
+struct Problem<'a> {
+    camera: &'a PinholeCamera,
+    flight: &'a FlightModel,
+    planned: &'a BallState,
+    sightings: &'a [Sighting],
+    priors: &'a FitPriors,
+}
+
+impl<'a> Problem<'a> {
+    fn new(
+        camera: &'a PinholeCamera,
+        flight: &'a FlightModel,
+        planned: &'a BallState,
+        sightings: &'a [Sighting],
+        priors: &'a FitPriors,
+    ) -> Problem<'a> {
+        Problem {
+            camera,
+            flight,
+            planned,
+            sightings,
+            priors,
+        }
+    }
+
+    /// Where the fitted flight images at each sighting's time (`None` for a
+    /// ball behind the camera).
+    fn predicted(&self, p: &Params) -> Vec<Option<[f64; 2]>> {
+        let model = with_drag(self.flight, p.drag);
+        let radius = self.flight.radius;
+        let (h, mut t, mut s) = (1e-3, 0.0, p.state(self.planned));
+        self.sightings
+            .iter()
+            .map(|sight| {
+                while t + h <= sight.t {
+                    s = model.step(&s, h);
+                    t += h;
+                }
+                let at = model.step(&s, sight.t - t);
+                self.camera.sphere_centroid(&at.pos, radius)
+            })
+            .collect()
+    }
+
+    /// Each sighting's distance from where the flight images it (px).
+    fn pixel_errors(&self, p: &Params) -> Vec<f64> {
+        self.predicted(p)
+            .iter()
+            .zip(self.sightings)
+            .map(|(q, s)| {
+                q.map_or(f64::INFINITY, |q| {
+                    (q[0] - s.centroid[0]).hypot(q[1] - s.centroid[1])
+                })
+            })
+            .collect()
+    }
+
+    fn residuals(&self, p: &Params) -> Option<DVector<f64>> {
+        let pr = self.priors;
+        let mut r = Vec::with_capacity(2 * self.sightings.len() + N_PARAMS);
+        for (q, s) in self.predicted(p).iter().zip(self.sightings) {
+            let q = (*q)?;
+            r.push((q[0] - s.centroid[0]) / pr.pixel);
+            r.push((q[1] - s.centroid[1]) / pr.pixel);
+        }
+        let d_pos = (p.pos - self.planned.pos) / pr.position;
+        let d_vel = (p.vel - self.planned.vel) / pr.velocity;
+        r.extend(d_pos.iter().chain(d_vel.iter()));
+        r.push((p.drag - 1.0) / pr.drag);
+        Some(DVector::from_vec(r))
+    }
+}
+
+/// Levenberg–Marquardt from `start`, with a forward-difference Jacobian.
+fn least_squares(
+    camera: &PinholeCamera,
+    flight: &FlightModel,
+    planned: &BallState,
+    sightings: &[Sighting],
+    priors: &FitPriors,
+    start: Params,
+) -> Option<Params> {
+    let problem = Problem::new(camera, flight, planned, sightings, priors);
+    let steps = [1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-5];
+    let mut p = start;
+    let mut r = problem.residuals(&p)?;
+    let mut lambda = 1e-3;
+    for _ in 0..30 {
+        let mut jac = DMatrix::zeros(r.len(), N_PARAMS);
+        for (k, h) in steps.iter().enumerate() {
+            let rk = problem.residuals(&p.with(k, p.get(k) + h))?;
+            jac.set_column(k, &((rk - &r) / *h));
+        }
+        let jtj = jac.transpose() * &jac;
+        let jtr = jac.transpose() * &r;
+        let cost = r.norm_squared();
+        let mut improved = false;
+        for _ in 0..8 {
+            let damped = &jtj + DMatrix::from_diagonal(&jtj.diagonal()) * lambda;
+            let Some(delta) = damped.cholesky().map(|c| c.solve(&(-&jtr))) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let trial = (0..N_PARAMS).fold(p, |q, k| q.with(k, q.get(k) + delta[k]));
+            match problem.residuals(&trial).filter(|_| trial.drag >= 0.0) {
+                Some(rt) if rt.norm_squared() < cost => {
+                    let gain = cost - rt.norm_squared();
+                    (p, r, lambda) = (trial, rt, (lambda * 0.3).max(1e-9));
+                    improved = gain > 1e-10 * cost.max(1.0);
+                    break;
+                }
+                _ => lambda *= 10.0,
+            }
+        }
+        if !improved {
+            break;
+        }
+    }
+    Some(p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::brain::knowledge::flight_model;
+    use crate::plant::BallKind;
+    use nalgebra::Matrix3;
+    use rand::{RngExt, SeedableRng};
+
+    /// The seed table's overhead camera, looking straight down, image
+    /// right along the table.
+    fn camera() -> PinholeCamera {
+        let rotation = Matrix3::identity();
+        PinholeCamera::from_pose(640, 480, 40.0, Vector3::new(0.815, 0.0, 2.0), rotation)
+    }
+
+    fn release() -> BallState {
+        BallState {
+            pos: Vector3::new(-0.22, 0.12, 0.72),
+            vel: Vector3::new(3.37, -0.14, 1.67),
+            omega: Vector3::new(0.0, -20.0, 0.0),
+        }
+    }
+
+    /// Sightings of the flight from `truth` under `flight`, every frame,
+    /// with Gaussian centroid noise, while in view and above `z_end`.
+    fn sightings(truth: &BallState, flight: &FlightModel, noise_px: f64, z_end: f64) -> Vec<Sighting> {
+        let cam = camera();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut gauss = || {
+            let (u1, u2): (f64, f64) = (rng.random::<f64>().max(1e-12), rng.random());
+            (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+        };
+        let (mut s, mut t, mut out) = (*truth, 0.0, Vec::new());
+        let mut next = 0.0;
+        while s.pos.z > z_end {
+            if t >= next - 1e-9 && in_view(&cam, &s.pos, flight.radius) {
+                let c = cam.sphere_centroid(&s.pos, flight.radius).unwrap();
+                out.push(Sighting {
+                    t,
+                    centroid: [c[0] + noise_px * gauss(), c[1] + noise_px * gauss()],
+                });
+                next = t + FRAME_STEP;
+            }
+            s = flight.step(&s, 1e-4);
+            t += 1e-4;
+        }
+        out
+    }
+
+    fn truth_crossing(truth: &BallState, flight: &FlightModel, z: f64) -> [f64; 2] {
+        let (c, _) = flight.cross_descending(truth, z, 1e-4, 3.0).unwrap();
+        [c.pos.x, c.pos.y]
+    }
+
+    #[test]
+    fn a_flight_released_late_and_with_more_drag_is_seen_where_it_truly_lands() {
+        for kind in [BallKind::Seed, BallKind::Pingpong] {
+            let nominal = flight_model(kind);
+            let planned = release();
+            // Released 15 ms late (farther along the swing and slower), in
+            // 30 % thicker air.
+            let truth = BallState {
+                pos: planned.pos + Vector3::new(0.04, 0.0, 0.03),
+                vel: planned.vel * 0.97,
+                ..planned
+            };
+            let world = with_drag(&nominal, 1.3);
+            let z = 0.11;
+            let seen = sightings(&truth, &world, 0.1, z);
+            let cross_t = nominal.cross_descending(&planned, z, 1e-3, 3.0).unwrap().1;
+            let fit = fit_flight(
+                &camera(),
+                &nominal,
+                &planned,
+                &seen,
+                cross_t,
+                &FitPriors::default(),
+            )
+            .expect("a fit");
+            let got = fit.crossing(&nominal, z).unwrap();
+            let want = truth_crossing(&truth, &world, z);
+            let err = (got[0] - want[0]).hypot(got[1] - want[1]);
+            let planned_err = {
+                let p = truth_crossing(&planned, &nominal, z);
+                (p[0] - want[0]).hypot(p[1] - want[1])
+            };
+            assert!(
+                err < 0.003,
+                "{kind:?}: seen {got:?}, truly {want:?} ({err} m off; the plan {planned_err} m), {fit:?}"
+            );
+            assert!(
+                planned_err > 0.015,
+                "{kind:?}: the test's flight must differ from the plan"
+            );
+            assert_eq!(fit.left_out, 0);
+        }
+    }
+
+    #[test]
+    fn sightings_after_the_ball_hits_a_rim_are_left_out() {
+        let nominal = flight_model(BallKind::Seed);
+        let planned = release();
+        let z = 0.11;
+        let mut seen = sightings(&planned, &nominal, 0.1, z + 0.02);
+        // Bounced back up and towards the robot 20 mm above the rims.
+        let cam = camera();
+        let (bounce, tb) = nominal.cross_descending(&planned, z + 0.02, 1e-4, 3.0).unwrap();
+        for k in 1..4 {
+            let dt = k as f64 * FRAME_STEP;
+            let p = bounce.pos + Vector3::new(-1.0, 0.0, 1.5) * dt;
+            let c = cam.sphere_centroid(&p, nominal.radius).unwrap();
+            seen.push(Sighting {
+                t: tb + dt,
+                centroid: c,
+            });
+        }
+        let cross_t = nominal.cross_descending(&planned, z, 1e-3, 3.0).unwrap().1;
+        let fit = fit_flight(&cam, &nominal, &planned, &seen, cross_t, &FitPriors::default()).unwrap();
+        assert_eq!(fit.left_out, 3, "{fit:?}");
+        let got = fit.crossing(&nominal, z).unwrap();
+        let want = truth_crossing(&planned, &nominal, z);
+        assert!(
+            (got[0] - want[0]).hypot(got[1] - want[1]) < 0.003,
+            "{got:?} against {want:?}"
+        );
+    }
+
+    #[test]
+    fn too_few_sightings_give_no_fit() {
+        let nominal = flight_model(BallKind::Seed);
+        let planned = release();
+        let seen = sightings(&planned, &nominal, 0.3, 0.11);
+        assert!(
+            fit_flight(
+                &camera(),
+                &nominal,
+                &planned,
+                &seen[..3],
+                0.5,
+                &FitPriors::default()
+            )
+            .is_none()
+        );
+    }
+}
