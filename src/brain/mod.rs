@@ -19,6 +19,7 @@ pub mod rack;
 pub mod reach;
 pub mod runner;
 pub mod throw;
+pub mod timeline;
 pub mod twin;
 pub mod vision;
 
@@ -33,6 +34,7 @@ use crate::brain::runner::Runner;
 use crate::brain::throw::{
     Belief, ModelPlanner, Planner, SeedPlanner, ThrowConfig, ThrowPlan, ThrowPlanner, nominal_release,
 };
+use crate::brain::timeline::Phase;
 use crate::brain::twin::Twin;
 use crate::brain::vision::{CupConfig, DetectedCup, PinholeCamera};
 use crate::error::Result;
@@ -79,6 +81,8 @@ pub struct BrainLog {
     pub residual: game::Residual,
     /// Whether it saw no cup left at its last look.
     pub cleared: bool,
+    /// The stages of its work, on its own clock.
+    pub timeline: Vec<timeline::Span>,
 }
 
 /// A robot program: given its body and a goal, it runs until it is done.
@@ -178,6 +182,7 @@ impl<T: ThrowPlanner> Player<T> {
     /// Measures the command latency and calibrates the camera; returns the
     /// camera at the looks' image size.
     fn prepare(&mut self, runner: &mut Runner, log: &mut BrainLog) -> Result<PinholeCamera> {
+        runner.enter(Phase::Setup);
         runner.wait(0.1)?;
         let latency_ticks = latency::measure(runner, &mut self.twin)?;
         runner.latency_ticks = latency_ticks;
@@ -210,6 +215,7 @@ impl<T: ThrowPlanner> Player<T> {
         runner: &mut Runner,
         camera: &PinholeCamera,
     ) -> Result<(CameraFrame, Vec<Vector3<f64>>)> {
+        runner.enter(Phase::Look);
         runner.move_to(PARK_POSE, self.pick.speed_fraction)?;
         let (frame, seen) = self.glance(runner, camera)?;
         let told = &self.knowledge.rack;
@@ -230,6 +236,7 @@ impl<T: ThrowPlanner> Player<T> {
         camera: &PinholeCamera,
         rack: &mut RackMemory,
     ) -> Result<(CameraFrame, RackView)> {
+        runner.enter(Phase::Look);
         runner.move_to(PARK_POSE, self.pick.speed_fraction)?;
         rack.look(|| self.glance(runner, camera))
     }
@@ -312,6 +319,7 @@ impl<T: ThrowPlanner> Player<T> {
             let mut belief = match self.pick_from(runner, &frame, cups.clone(), log) {
                 Err(crate::Error::NoBallDetected) if misses_in_a_row < 5 => {
                     misses_in_a_row += 1;
+                    runner.enter(Phase::Wait);
                     runner.wait(1.0)?;
                     continue;
                 }
@@ -320,6 +328,7 @@ impl<T: ThrowPlanner> Player<T> {
             misses_in_a_row = 0;
             // The best target it can reach: what it learned may put a back
             // cup beyond the limits.
+            runner.enter(Phase::Plan);
             runner.wait(0.2)?;
             let mut chosen = None;
             for &target in &ranked {
@@ -361,6 +370,7 @@ impl<T: ThrowPlanner> Player<T> {
             });
             // The ball settles, the cup (if hit) is taken away, the ball
             // boy brings the ball back.
+            runner.enter(Phase::Wait);
             runner.wait(2.5)?;
         }
         Ok(())
@@ -373,6 +383,7 @@ impl<T: ThrowPlanner> Player<T> {
         belief: &Belief,
         log: &mut BrainLog,
     ) -> Result<()> {
+        runner.enter(Phase::Plan);
         runner.wait(0.2)?;
         let plan = self.planner.plan(runner, cup, belief, &self.throw)?;
         self.execute(runner, plan, belief, log)
@@ -416,15 +427,18 @@ impl<T: ThrowPlanner> Brain for Player<T> {
         }
         let mut runner = Runner::new(body, self.knowledge.limits);
         let mut log = BrainLog::default();
-        if let Goal::Game { max_throws } = goal {
-            self.play_game(&mut runner, max_throws, &mut log)?;
-            log.tracking = runner.stats;
-            return Ok(log);
+        match goal {
+            Goal::Game { max_throws } => self.play_game(&mut runner, max_throws, &mut log)?,
+            Goal::Throw { cup } => {
+                let belief = self.calibrate_look_pick(&mut runner, &mut log)?;
+                self.throw_at(&mut runner, cup, &belief, &mut log)?;
+            }
+            Goal::Pick => {
+                self.calibrate_look_pick(&mut runner, &mut log)?;
+            }
         }
-        let belief = self.calibrate_look_pick(&mut runner, &mut log)?;
-        if let Goal::Throw { cup } = goal {
-            self.throw_at(&mut runner, cup, &belief, &mut log)?;
-        }
+        runner.timeline.close(runner.sense().time);
+        log.timeline = runner.timeline.spans().to_vec();
         log.tracking = runner.stats;
         Ok(log)
     }

@@ -156,6 +156,10 @@ const LEAVES_PX: f64 = 1.0;
 /// a pixel at first, and once joined drags the fit.
 const JOINS_RMS: f64 = 5.0;
 const JOINS_MIN_PX: f64 = 0.3;
+/// A fit whose sure sightings err by more than this RMS (px) is no fit:
+/// it has found a flight that images almost as the ball did, nearer the
+/// camera (measured: 0.38 px there against 0.06 px for the truth's).
+const NOT_A_FIT_PX: f64 = 0.25;
 /// Sightings with the ball this long before the planned pass through the
 /// rims' height (s) are free flight whatever they show: the ball is then
 /// more than 10 cm above the rims.
@@ -260,9 +264,19 @@ pub fn fit_flight(
     // still be wrong (the hand or the other ball in the blob): the worst
     // is set aside while any leaves the fit.
     let mut free: Vec<Sighting> = sightings[..sure].to_vec();
-    let mut params = Params::from_state(planned, 1.0);
+    let mut params;
     loop {
-        params = least_squares(camera, flight, planned, &free, priors, params)?;
+        // Each fit starts from the plan: a wrong frame can have led the
+        // last one astray (towards the camera, where a flight that images
+        // the same is shorter).
+        params = least_squares(
+            camera,
+            flight,
+            planned,
+            &free,
+            priors,
+            Params::from_state(planned, 1.0),
+        )?;
         let errors = Problem::new(camera, flight, planned, &free, priors).pixel_errors(&params);
         let (worst, err) = errors
             .iter()
@@ -291,6 +305,9 @@ pub fn fit_flight(
         next += 1;
     }
     let kept = free.len();
+    if rms > NOT_A_FIT_PX {
+        return None;
+    }
     if kept < MIN_SIGHTINGS {
         return None;
     }
@@ -608,6 +625,35 @@ mod tests {
         let cross_t = nominal.cross_descending(&planned, z, 1e-3, 3.0).unwrap().1;
         let fit = fit_flight(&cam, &nominal, &planned, &seen, cross_t, &FitPriors::default()).unwrap();
         assert_eq!(fit.left_out, 3, "{fit:?}");
+        let got = fit.crossing(&nominal, z).unwrap();
+        let want = truth_crossing(&planned, &nominal, z);
+        assert!(
+            (got[0] - want[0]).hypot(got[1] - want[1]) < 0.003,
+            "{got:?} against {want:?}"
+        );
+    }
+
+    #[test]
+    fn a_wrong_blob_high_above_the_rims_is_set_aside() {
+        let nominal = flight_model(BallKind::Seed);
+        let planned = release();
+        let z = 0.11;
+        let mut seen = sightings(&planned, &nominal, 0.1, z);
+        // Something else yellow, 40 px off, in two frames mid-flight.
+        for k in [12, 20] {
+            seen[k].centroid[0] += 40.0;
+        }
+        let cross_t = nominal.cross_descending(&planned, z, 1e-3, 3.0).unwrap().1;
+        let fit = fit_flight(
+            &camera(),
+            &nominal,
+            &planned,
+            &seen,
+            cross_t,
+            &FitPriors::default(),
+        )
+        .unwrap();
+        assert_eq!(fit.left_out, 2, "{fit:?}");
         let got = fit.crossing(&nominal, z).unwrap();
         let want = truth_crossing(&planned, &nominal, z);
         assert!(

@@ -5,6 +5,7 @@ use crate::brain::kinematics::{self, Joints};
 use crate::brain::knowledge::Knowledge;
 use crate::brain::perception::{self, CameraFrame};
 use crate::brain::runner::{FINGERS_OPEN, Runner};
+use crate::brain::timeline::Phase;
 use crate::brain::vision::{DetectorConfig, PinholeCamera};
 use crate::error::{Error, Result};
 use crate::plant::gripper::finger_contact_angle;
@@ -100,9 +101,11 @@ pub fn reach_and_close(
     let detected: Vec<Vector3<f64>> = dets.balls.iter().map(|d| Vector3::from(d.position)).collect();
     let plan = plan_pick(&detected, cfg)?;
     // Act.
+    runner.enter(Phase::Reach);
     runner.fingers = FINGERS_OPEN;
     runner.move_to(plan.approach, cfg.speed_fraction)?;
     runner.move_to(plan.grasp, cfg.speed_fraction * 0.5)?;
+    runner.enter(Phase::Grasp);
     runner.wait(0.2)?;
     close_until_contact(runner, knowledge.ball.radius(), cfg)?;
     let others = detected
@@ -155,6 +158,7 @@ pub fn close_until_contact(runner: &mut Runner, radius: f64, cfg: &PickConfig) -
 /// Lifts the closed hand (the world's hand holds whatever its fingers
 /// closed around; the robot does not know whether it did).
 pub fn lift(runner: &mut Runner, plan: &PickPlan, cfg: &PickConfig) -> Result<()> {
+    runner.enter(Phase::Lift);
     runner.move_to(plan.lift, cfg.speed_fraction * 0.5)?;
     Ok(())
 }

@@ -5,6 +5,7 @@
 use crate::brain::control::{JointController, TrackingStats, Trajectory};
 use crate::brain::kinematics::Joints;
 use crate::brain::limits::Limits;
+use crate::brain::timeline::{Phase, Timeline};
 use crate::error::{LimitKind, Result};
 use crate::io::{Body, Command, Observation};
 
@@ -31,6 +32,8 @@ pub struct Runner<'a> {
     pub latency_ticks: usize,
     /// The last desired positions, oldest first.
     desired: std::collections::VecDeque<Joints>,
+    /// The stages of its work so far.
+    pub timeline: Timeline,
 }
 
 /// How many past commands the runner keeps.
@@ -51,7 +54,14 @@ impl<'a> Runner<'a> {
             recent: std::collections::VecDeque::with_capacity(RECENT),
             latency_ticks: 0,
             desired: std::collections::VecDeque::with_capacity(RECENT),
+            timeline: Timeline::default(),
         }
+    }
+
+    /// Starts a stage of its work (for the timeline).
+    pub fn enter(&mut self, phase: Phase) {
+        let t = self.sense().time;
+        self.timeline.enter(phase, t);
     }
 
     /// The last `n` commands sent (at most 32), oldest first.

@@ -21,6 +21,7 @@ use crate::brain::kinematics::{self, Joints};
 use crate::brain::knowledge;
 use crate::brain::limits::Limits;
 use crate::brain::runner::{FINGERS_OPEN, Runner};
+use crate::brain::timeline::Phase;
 use crate::brain::twin::{Twin, TwinStart};
 use crate::error::{Error, LimitKind, Result, Unreachable};
 use crate::io::Command;
@@ -368,8 +369,10 @@ pub fn nominal_release(swing: &Swing, belief: &Belief) -> BallState {
 /// reached: the fingers, opened the gripper's nominal latency before, let go
 /// then (the world decides exactly when they do).
 pub fn execute_swing(runner: &mut Runner, swing: &Swing, finger_lead: f64) -> Result<f64> {
+    runner.enter(Phase::WindUp);
     runner.move_to(swing.wind_up, 0.6)?;
     runner.wait(0.1)?;
+    runner.enter(Phase::Swing);
     let lead = (finger_lead / swing.dt).round() as usize;
     let total = swing.accel_steps + swing.coast_steps;
     for k in 1..=total {
@@ -380,6 +383,7 @@ pub fn execute_swing(runner: &mut Runner, swing: &Swing, finger_lead: f64) -> Re
         runner.tick(&q, &qd)?;
     }
     let t_release = runner.sense().time;
+    runner.enter(Phase::FollowThrough);
     runner.fingers = FINGERS_OPEN;
     for k in 1..=swing.decel_steps {
         let (q, qd) = swing.decel(k);

@@ -3,6 +3,7 @@
 //! harness follows the released ball and scores it with ground truth.
 
 use crate::brain::throw::Planner;
+use crate::brain::timeline::{Cycle, Phase};
 use crate::brain::{Brain, BrainLog, Goal};
 use crate::error::{Error, Result};
 use crate::harness::video::Recorder;
@@ -50,6 +51,10 @@ pub struct PlayReport {
     pub wall_time_s: f64,
     /// Share of the wall time spent inside `mj_step` (world and planning copies).
     pub step_share: f64,
+    /// The robot's time (simulated s) from its look at the table to the
+    /// release, by phase; and before it, the latency test and calibration.
+    pub cycle_s: Option<Cycle>,
+    pub setup_s: f64,
     /// Planning: rollouts used and the miss they predicted (m).
     pub rollouts: usize,
     pub predicted_miss_m: f64,
@@ -187,6 +192,14 @@ pub fn play(
         sim_time_s: world.truth().sim.time(),
         wall_time_s: elapsed,
         step_share: (crate::mujoco::step_seconds_on_this_thread() - step0) / elapsed,
+        cycle_s: log
+            .release_time
+            .and_then(|t| Cycle::pick_to_release(&log.timeline, t)),
+        setup_s: Cycle::within(&log.timeline, 0.0, f64::INFINITY)
+            .parts
+            .get(&Phase::Setup)
+            .copied()
+            .unwrap_or(0.0),
         rollouts: log.throw.as_ref().map_or(0, |t| t.rollouts),
         predicted_miss_m: log.throw.as_ref().map_or(f64::NAN, |t| t.predicted_miss),
         world: world.drawn().cloned(),
