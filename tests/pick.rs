@@ -207,8 +207,8 @@ fn the_pick_plan_respects_the_limits_on_every_seed() {
             let mut q = placement::HOME_POSE;
             for (goal, frac) in [
                 (plan.approach, cfg.speed_fraction),
-                (plan.grasp, cfg.speed_fraction * 0.5),
-                (plan.lift, cfg.speed_fraction * 0.5),
+                (plan.grasp, cfg.speed_fraction * pick::DESCENT_SHARE),
+                (plan.lift, cfg.speed_fraction),
             ] {
                 let t = Trajectory::fastest(q, goal, &l, frac).unwrap();
                 check_along(&t, &l, frac);
@@ -257,7 +257,14 @@ fn picks_succeed_on_20_seeds_with_each_ball_within_the_limits() {
         let (kind, reports) = h.join().unwrap();
         for r in reports {
             assert!(r.grasped, "{kind:?} seed {}: not grasped: {r:?}", r.seed);
-            assert!(r.lift_m >= 0.1);
+            // Lifted as high as the brain lifts, to 5 mm (the hand's pose).
+            let lift = PickConfig::default().lift_height;
+            assert!(
+                r.lift_m >= lift - 0.005,
+                "{kind:?} seed {}: lifted {} m of {lift}",
+                r.seed,
+                r.lift_m
+            );
             assert!(
                 r.peak_joint_speed_frac.iter().all(|f| *f <= 1.0),
                 "{kind:?} seed {}: {r:?}",

@@ -1,26 +1,46 @@
-//! Joint-space trajectories within the arm's limits, and the servo loop
+//! Joint-space trajectories within the arm's limits (time-optimal along a
+//! straight line in joint space), and the servo loop
 //! that tracks them through the velocity actuators.
 
 use crate::brain::kinematics::Joints;
 use crate::brain::limits::Limits;
 use crate::error::{Error, LimitKind, Result};
 
-/// Peak |velocity| and |acceleration| of a quintic (minimum-jerk) blend
-/// over distance 1 and duration 1.
-const QUINTIC_PEAK_VEL: f64 = 1.875;
-const QUINTIC_PEAK_ACC: f64 = 5.773_502_691_896_258; // 10/sqrt(3)
-
-/// A rest-to-rest quintic move between two joint vectors.
+/// A rest-to-rest move along the straight line in joint space, with a
+/// trapezoidal speed profile along it: constant acceleration for
+/// `accel_time`, cruise, constant deceleration for `accel_time` (no
+/// cruise when `accel_time` is half the duration). Every joint follows the
+/// same normalised profile, so all start and finish together.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {
     pub start: Joints,
     pub goal: Joints,
     pub duration: f64,
+    /// Time spent accelerating (and as long decelerating), s.
+    pub accel_time: f64,
+}
+
+/// How far each joint moves, and the joint whose speed and whose
+/// acceleration limit bind a move along the line (the smallest limit per
+/// radian of travel): `(distances, (Vmax, joint), (Amax, joint))` with the
+/// normalised limits V = v/d and A = a/d (1/s, 1/s²).
+fn line_limits(start: &Joints, goal: &Joints, limits: &Limits) -> (Joints, (f64, usize), (f64, usize)) {
+    let d: Joints = std::array::from_fn(|i| (goal[i] - start[i]).abs());
+    let tightest = |lim: &Joints| {
+        (0..6)
+            .filter(|&i| d[i] > 0.0)
+            .map(|i| (lim[i] / d[i], i))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .unwrap_or((f64::INFINITY, 0))
+    };
+    (d, tightest(&limits.speed), tightest(&limits.accel))
 }
 
 impl Trajectory {
-    /// The fastest move whose peak speed and acceleration stay within
-    /// `fraction` (0, 1] of every joint's limits.
+    /// The fastest move along the line whose speeds and accelerations stay
+    /// within `fraction` (0, 1] of every joint's limits: at the binding
+    /// joint's acceleration limit, cruising at the binding speed limit if
+    /// the move is long enough to reach it (time-optimal for the line).
     pub fn fastest(start: Joints, goal: Joints, limits: &Limits, fraction: f64) -> Result<Trajectory> {
         if !(fraction > 0.0 && fraction <= 1.0) {
             return Err(Error::InvalidArgument {
@@ -29,19 +49,27 @@ impl Trajectory {
                 expected: "0 < fraction <= 1",
             });
         }
-        let mut duration: f64 = 0.0;
-        for i in 0..6 {
-            let d = (goal[i] - start[i]).abs();
-            duration = duration
-                .max(QUINTIC_PEAK_VEL * d / (fraction * limits.speed[i]))
-                .max((QUINTIC_PEAK_ACC * d / (fraction * limits.accel[i])).sqrt());
-        }
+        let scaled = Limits {
+            speed: limits.speed.map(|v| v * fraction),
+            accel: limits.accel.map(|a| a * fraction),
+            ..*limits
+        };
+        let (_, (v, _), (a, _)) = line_limits(&start, &goal, &scaled);
+        let duration = if !v.is_finite() {
+            0.0
+        } else if v * v >= a {
+            // Never reaches the speed limit: accelerate half-way.
+            2.0 / a.sqrt()
+        } else {
+            1.0 / v + v / a
+        };
         // Round up to whole milliseconds so the move ends on a step.
-        Trajectory::new(start, goal, (duration * 1e3).ceil().max(1.0) / 1e3, limits)
+        Trajectory::new(start, goal, (duration * 1e3).ceil().max(1.0) / 1e3, &scaled)
     }
 
-    /// A move of a given duration; refused (not slowed down) if it would
-    /// exceed a speed, acceleration or position limit.
+    /// A move of a given duration, with the least acceleration that keeps
+    /// every joint within its speed limit; refused (not slowed down) if it
+    /// would exceed a speed, acceleration or position limit.
     pub fn new(start: Joints, goal: Joints, duration: f64, limits: &Limits) -> Result<Trajectory> {
         if !(duration.is_finite() && duration > 0.0) {
             return Err(Error::InvalidArgument {
@@ -51,32 +79,64 @@ impl Trajectory {
             });
         }
         for i in 0..6 {
-            let d = (goal[i] - start[i]).abs();
-            let v = QUINTIC_PEAK_VEL * d / duration;
-            let a = QUINTIC_PEAK_ACC * d / (duration * duration);
-            limits.check(i, LimitKind::Speed, v)?;
-            limits.check(i, LimitKind::Acceleration, a)?;
             limits.check_position(i, start[i])?;
             limits.check_position(i, goal[i])?;
+        }
+        let (d, (v_max, vj), (a_max, aj)) = line_limits(&start, &goal, limits);
+        // Without a cruise the peak speed is 2/T; with one at V it takes
+        // T = 1/V + accel_time.
+        let accel_time = if 2.0 / duration <= v_max {
+            duration / 2.0
+        } else {
+            duration - 1.0 / v_max
+        };
+        if accel_time <= 0.0 {
+            return Err(Error::Limit {
+                joint: vj + 1,
+                kind: LimitKind::Speed,
+                value: d[vj] * 2.0 / duration,
+                limit: limits.speed[vj],
+            });
+        }
+        let accel = 1.0 / (duration - accel_time) / accel_time;
+        if accel > a_max * (1.0 + 1e-12) {
+            return Err(Error::Limit {
+                joint: aj + 1,
+                kind: LimitKind::Acceleration,
+                value: d[aj] * accel,
+                limit: limits.accel[aj],
+            });
         }
         Ok(Trajectory {
             start,
             goal,
             duration,
+            accel_time,
         })
     }
 
-    /// Position, velocity and acceleration at time `t` (clamped to the move).
+    /// Position, velocity and acceleration at time `t` (at rest before the
+    /// move and at the goal after it).
     pub fn sample(&self, t: f64) -> (Joints, Joints, Joints) {
-        let s = (t / self.duration).clamp(0.0, 1.0);
-        let p = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
-        let dp = 30.0 * s * s * (1.0 - s) * (1.0 - s) / self.duration;
-        let ddp = 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (self.duration * self.duration);
-        let d: Joints = std::array::from_fn(|i| self.goal[i] - self.start[i]);
-        if s >= 1.0 {
+        let (tt, ta) = (self.duration, self.accel_time);
+        if t <= 0.0 {
+            return (self.start, [0.0; 6], [0.0; 6]);
+        }
+        if t >= tt {
             // Exactly the goal: start + (goal − start) can miss it by an ulp.
             return (self.goal, [0.0; 6], [0.0; 6]);
         }
+        let v = 1.0 / (tt - ta);
+        let a = v / ta;
+        let (p, dp, ddp) = if t < ta {
+            (0.5 * a * t * t, a * t, a)
+        } else if t <= tt - ta {
+            (0.5 * a * ta * ta + v * (t - ta), v, 0.0)
+        } else {
+            let r = tt - t;
+            (1.0 - 0.5 * a * r * r, a * r, -a)
+        };
+        let d: Joints = std::array::from_fn(|i| self.goal[i] - self.start[i]);
         (
             std::array::from_fn(|i| self.start[i] + p * d[i]),
             std::array::from_fn(|i| dp * d[i]),
@@ -86,9 +146,8 @@ impl Trajectory {
 
     /// Peak speed of each joint as a fraction of its limit.
     pub fn peak_speed_fraction(&self, limits: &Limits) -> Joints {
-        std::array::from_fn(|i| {
-            QUINTIC_PEAK_VEL * (self.goal[i] - self.start[i]).abs() / self.duration / limits.speed[i]
-        })
+        let peak = 1.0 / (self.duration - self.accel_time);
+        std::array::from_fn(|i| peak * (self.goal[i] - self.start[i]).abs() / limits.speed[i])
     }
 }
 

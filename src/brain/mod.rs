@@ -123,6 +123,15 @@ pub const RACK_SEARCH_RADIUS: f64 = 0.15;
 /// millimetres, a re-rack moves a cup by centimetres.
 pub const TRACK_RADIUS_RIMS: f64 = 0.5;
 
+/// The arm holds still this long at the parking pose before the camera
+/// looks (s): the arm is out of the view there, so only the last of its
+/// stopping needs to pass.
+pub const LOOK_SETTLE: f64 = 0.02;
+
+/// After a throw it waits this long (s) before it looks again: the ball
+/// settles, a hit cup is taken away, the ball boy brings the ball back.
+pub const BALL_BOY_WAIT: f64 = 2.5;
+
 /// The beer-pong player: calibrates its camera, finds the cups and the
 /// balls, picks the nearest ball and throws it with planner `T`.
 pub struct Player<T: ThrowPlanner> {
@@ -215,8 +224,7 @@ impl<T: ThrowPlanner> Player<T> {
         runner: &mut Runner,
         camera: &PinholeCamera,
     ) -> Result<(CameraFrame, Vec<Vector3<f64>>)> {
-        runner.enter(Phase::Look);
-        runner.move_to(PARK_POSE, self.pick.speed_fraction)?;
+        self.park(runner)?;
         let (frame, seen) = self.glance(runner, camera)?;
         let told = &self.knowledge.rack;
         let cups = if told.is_empty() {
@@ -236,16 +244,25 @@ impl<T: ThrowPlanner> Player<T> {
         camera: &PinholeCamera,
         rack: &mut RackMemory,
     ) -> Result<(CameraFrame, RackView)> {
-        runner.enter(Phase::Look);
-        runner.move_to(PARK_POSE, self.pick.speed_fraction)?;
+        self.park(runner)?;
         rack.look(|| self.glance(runner, camera))
     }
 
-    /// A look from where it stands, after 0.2 s still: the image and the
-    /// rims in it.
+    /// To the parking pose, out of the camera's view, unless it is there.
+    fn park(&self, runner: &mut Runner) -> Result<()> {
+        if runner.hold != PARK_POSE {
+            runner.enter(Phase::Park);
+            runner.move_to(PARK_POSE, self.pick.speed_fraction)?;
+        }
+        Ok(())
+    }
+
+    /// A look from where it stands, after [`LOOK_SETTLE`] still: the
+    /// image and the rims in it.
     fn glance(&self, runner: &mut Runner, camera: &PinholeCamera) -> Result<(CameraFrame, Vec<DetectedCup>)> {
+        runner.enter(Phase::Look);
         let k = &self.knowledge;
-        runner.wait(0.2)?;
+        runner.wait(LOOK_SETTLE)?;
         let frame = crate::brain::pick::look(runner, camera)?;
         let seen = crate::brain::perception::locate_cups(&frame, &k.cup, k.table_top_z, &self.cups);
         Ok((frame, seen))
@@ -328,8 +345,6 @@ impl<T: ThrowPlanner> Player<T> {
             misses_in_a_row = 0;
             // The best target it can reach: what it learned may put a back
             // cup beyond the limits.
-            runner.enter(Phase::Plan);
-            runner.wait(0.2)?;
             let mut chosen = None;
             for &target in &ranked {
                 belief.cups[target] = log.residual.aim_for(&cups[target]);
@@ -369,9 +384,12 @@ impl<T: ThrowPlanner> Player<T> {
                 release_time: t,
             });
             // The ball settles, the cup (if hit) is taken away, the ball
-            // boy brings the ball back.
+            // boy brings the ball back; the arm parks meanwhile.
+            let waited_from = runner.sense().time;
+            self.park(runner)?;
             runner.enter(Phase::Wait);
-            runner.wait(2.5)?;
+            let parked_in = runner.sense().time - waited_from;
+            runner.wait((BALL_BOY_WAIT - parked_in).max(0.0))?;
         }
         Ok(())
     }
@@ -383,8 +401,6 @@ impl<T: ThrowPlanner> Player<T> {
         belief: &Belief,
         log: &mut BrainLog,
     ) -> Result<()> {
-        runner.enter(Phase::Plan);
-        runner.wait(0.2)?;
         let plan = self.planner.plan(runner, cup, belief, &self.throw)?;
         self.execute(runner, plan, belief, log)
     }

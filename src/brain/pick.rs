@@ -39,9 +39,11 @@ impl Default for PickConfig {
         PickConfig {
             camera_size: (640, 480),
             detector: DetectorConfig::default(),
-            approach_height: 0.10,
-            lift_height: 0.15,
-            speed_fraction: 0.6,
+            approach_height: 0.07,
+            lift_height: 0.08,
+            // 10 % of the speed limits left to the feedback of the
+            // position loop.
+            speed_fraction: 0.9,
             hold_time: 1.0,
             finger_close_rate: 1.0,
             finger_stall_lag: 0.03,
@@ -49,6 +51,18 @@ impl Default for PickConfig {
         }
     }
 }
+
+/// The arm holds still this long over the ball before the fingers close
+/// (s): the descent's last tracking error settles.
+pub const SETTLE_BEFORE_CLOSING: f64 = 0.05;
+
+/// The fingers close at [`FAST_CLOSE_RATE`] (rad/s) until this far (rad)
+/// from touching the ball, then at the configured gentle rate.
+const FAST_CLOSE_UNTIL: f64 = 0.15;
+const FAST_CLOSE_RATE: f64 = 4.0;
+
+/// The descent onto the ball uses this share of the moves' speed fraction.
+pub const DESCENT_SHARE: f64 = 0.75;
 
 /// What the brain decided to grasp.
 #[derive(Debug, Clone, Copy)]
@@ -104,9 +118,9 @@ pub fn reach_and_close(
     runner.enter(Phase::Reach);
     runner.fingers = FINGERS_OPEN;
     runner.move_to(plan.approach, cfg.speed_fraction)?;
-    runner.move_to(plan.grasp, cfg.speed_fraction * 0.5)?;
+    runner.move_to(plan.grasp, cfg.speed_fraction * DESCENT_SHARE)?;
     runner.enter(Phase::Grasp);
-    runner.wait(0.2)?;
+    runner.wait(SETTLE_BEFORE_CLOSING)?;
     close_until_contact(runner, knowledge.ball.radius(), cfg)?;
     let others = detected
         .into_iter()
@@ -137,13 +151,21 @@ pub fn close_until_contact(runner: &mut Runner, radius: f64, cfg: &PickConfig) -
             if *done {
                 continue;
             }
-            let lagging = answered[i] - s.fingers[i] > cfg.finger_stall_lag;
+            // Far from the ball the set-point runs ahead fast (a lag there
+            // is the finger's own, not a touch); near it, gently.
+            let near = s.fingers[i] >= contact - FAST_CLOSE_UNTIL;
+            let lagging = near && answered[i] - s.fingers[i] > cfg.finger_stall_lag;
             let set = &mut runner.fingers[i];
             let arrived = *set >= contact && (s.fingers[i] - contact).abs() < 0.005;
+            let rate = if *set < contact - FAST_CLOSE_UNTIL {
+                FAST_CLOSE_RATE
+            } else {
+                cfg.finger_close_rate
+            };
             if lagging || arrived {
                 *done = true;
             } else {
-                *set = (*set + cfg.finger_close_rate * dt).min(contact);
+                *set = (*set + rate * dt).min(contact);
             }
         }
         if stalled.iter().all(|s| *s) {
@@ -159,6 +181,6 @@ pub fn close_until_contact(runner: &mut Runner, radius: f64, cfg: &PickConfig) -
 /// closed around; the robot does not know whether it did).
 pub fn lift(runner: &mut Runner, plan: &PickPlan, cfg: &PickConfig) -> Result<()> {
     runner.enter(Phase::Lift);
-    runner.move_to(plan.lift, cfg.speed_fraction * 0.5)?;
+    runner.move_to(plan.lift, cfg.speed_fraction)?;
     Ok(())
 }

@@ -161,6 +161,11 @@ impl<'a> Runner<'a> {
     pub fn move_to(&mut self, goal: Joints, fraction: f64) -> Result<Trajectory> {
         let start = self.hold;
         let traj = Trajectory::fastest(start, goal, &self.limits, fraction)?;
+        log::trace!(
+            "move of {:.3} s: {:.3?} rad",
+            traj.duration,
+            std::array::from_fn::<f64, 6, _>(|i| goal[i] - start[i])
+        );
         self.follow(&traj)?;
         Ok(traj)
     }

@@ -364,14 +364,20 @@ pub fn nominal_release(swing: &Swing, belief: &Belief) -> BallState {
     }
 }
 
+/// The move to the wind-up uses this fraction of the limits (the rest is
+/// the position loop's), and the arm is still there this long (s) before
+/// it accelerates: the swing starts from rest.
+const WIND_UP_SPEED: f64 = 0.9;
+const WIND_UP_HOLD: f64 = 0.05;
+
 /// Executes a swing: to the wind-up, accelerate, release, decelerate.
 /// Returns the time (the robot's clock) at which the release state is
 /// reached: the fingers, opened the gripper's nominal latency before, let go
 /// then (the world decides exactly when they do).
 pub fn execute_swing(runner: &mut Runner, swing: &Swing, finger_lead: f64) -> Result<f64> {
     runner.enter(Phase::WindUp);
-    runner.move_to(swing.wind_up, 0.6)?;
-    runner.wait(0.1)?;
+    runner.move_to(swing.wind_up, WIND_UP_SPEED)?;
+    runner.wait(WIND_UP_HOLD)?;
     runner.enter(Phase::Swing);
     let lead = (finger_lead / swing.dt).round() as usize;
     let total = swing.accel_steps + swing.coast_steps;

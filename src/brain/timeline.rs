@@ -9,7 +9,9 @@ use serde::{Deserialize, Serialize};
 pub enum Phase {
     /// Measuring the command latency and calibrating the camera (once).
     Setup,
-    /// To the parking pose, still, one image.
+    /// To the parking pose (out of the camera's view).
+    Park,
+    /// Still at the parking pose, one image.
     Look,
     /// Over the ball and down to it, fingers opening.
     Reach,
@@ -33,7 +35,8 @@ pub enum Phase {
 
 impl Phase {
     /// The phases of a pick-to-release cycle, in order.
-    pub const CYCLE: [Phase; 7] = [
+    pub const CYCLE: [Phase; 8] = [
+        Phase::Park,
         Phase::Look,
         Phase::Reach,
         Phase::Grasp,
@@ -102,13 +105,17 @@ impl Cycle {
         c
     }
 
-    /// Pick to release: from the start of the last look before `release`.
+    /// Pick to release: the unbroken run of [`Phase::CYCLE`] spans that
+    /// ends at `release` (in a game the arm parks while the ball boy
+    /// works, so there the run starts at the look).
     pub fn pick_to_release(spans: &[Span], release: f64) -> Option<Cycle> {
-        let look = spans
+        let before: Vec<&Span> = spans.iter().filter(|s| s.start < release).collect();
+        let run = before
             .iter()
             .rev()
-            .find(|s| s.phase == Phase::Look && s.start < release)?;
-        Some(Cycle::within(spans, look.start, release))
+            .take_while(|s| Phase::CYCLE.contains(&s.phase))
+            .last()?;
+        Some(Cycle::within(spans, run.start, release))
     }
 }
 
@@ -139,9 +146,18 @@ mod tests {
         assert!(
             (late.parts[&Phase::Look] - 0.1).abs() < 1e-12 && (late.parts[&Phase::Grasp] - 0.2).abs() < 1e-12
         );
-        // From the last look before the release.
+        // The unbroken run of cycle phases before the release.
         let c = Cycle::pick_to_release(t.spans(), 1.8).unwrap();
-        assert!((c.total - 0.3).abs() < 1e-12, "{c:?}");
+        assert!((c.total - 1.8).abs() < 1e-12, "{c:?}");
         assert!(Cycle::pick_to_release(t.spans(), 0.0).is_none());
+        t.enter(Phase::Wait, 2.0);
+        t.enter(Phase::Look, 3.0);
+        t.enter(Phase::Swing, 3.5);
+        t.close(4.0);
+        let c = Cycle::pick_to_release(t.spans(), 3.9).unwrap();
+        assert!(
+            (c.total - 0.9).abs() < 1e-12,
+            "from the look after the wait: {c:?}"
+        );
     }
 }

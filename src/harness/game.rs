@@ -7,6 +7,7 @@
 use crate::brain::game::{RerackSeen, ThrowRecord};
 use crate::brain::observe::SeenFlight;
 use crate::brain::throw::Planner;
+use crate::brain::timeline::Cycle;
 use crate::brain::{Brain, Goal};
 use crate::error::Result;
 use crate::harness::video::Recorder;
@@ -328,6 +329,14 @@ pub struct ThrowLine {
     pub observed_fit: Option<SeenFlight>,
     /// Where it truly did (ground truth).
     pub landing: Option<[f64; 2]>,
+    /// The robot's time (simulated s) from its look at the table to the
+    /// release, by phase.
+    #[serde(default)]
+    pub cycle_s: Option<Cycle>,
+    /// From the last throw's release to this one's, by phase (the ball
+    /// boy's wait included; none for the first throw).
+    #[serde(default)]
+    pub since_last_release_s: Option<Cycle>,
     /// The target's true rim centre (x, y) at the release: what `landing`
     /// and `miss_m` are measured from, so a report can draw the landings
     /// around the cup (null in lines written before it was recorded).
@@ -440,7 +449,14 @@ pub fn game(
     if let Some(r) = recorder {
         r.finish()?;
     }
-    let throw_log: Vec<ThrowLine> = log.throws.iter().map(|t| line(t, &outcomes)).collect();
+    let mut throw_log: Vec<ThrowLine> = log.throws.iter().map(|t| line(t, &outcomes)).collect();
+    let mut last_release = None;
+    for (line, t) in throw_log.iter_mut().zip(&log.throws) {
+        line.cycle_s = Cycle::pick_to_release(&log.timeline, t.release_time);
+        line.since_last_release_s =
+            last_release.map(|from| Cycle::within(&log.timeline, from, t.release_time));
+        last_release = Some(t.release_time);
+    }
     let reracks = reracked
         .into_iter()
         .map(|r| RerackLine {
@@ -503,6 +519,8 @@ fn line(t: &ThrowRecord, outcomes: &[Outcome]) -> ThrowLine {
         observed_fit: t.seen,
         landing: o.and_then(|o| o.crossing),
         target_rim: o.and_then(rim).map(|r| [r.x, r.y]),
+        cycle_s: None,
+        since_last_release_s: None,
     }
 }
 

@@ -207,6 +207,8 @@ mod tests {
                 miss_m: Some(0.01),
                 observed_landing: None,
                 observed_fit: None,
+                cycle_s: None,
+                since_last_release_s: None,
                 landing: None,
                 target_rim: None,
             })

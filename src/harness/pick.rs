@@ -15,6 +15,10 @@ use nalgebra::Vector3;
 use serde::Serialize;
 use std::time::Instant;
 
+/// A grasped ball is at least this far (m) above where it lay once lifted
+/// (the brain lifts 8 cm).
+pub const MIN_LIFT: f64 = 0.05;
+
 /// The result of `beerpong pick`.
 #[derive(Debug, Clone, Serialize)]
 pub struct PickReport {
@@ -176,8 +180,10 @@ pub fn run_pick(
             .unwrap_or(0)
     });
     let lift = truth(&watched, ball).z - start[ball].z;
+    // Held, well off the table (a ball merely pushed stays on it), and not
+    // slipping in the hand.
     let max_slip = hold_still(&mut watched, ball, cfg.hold_time)?;
-    let grasped = held.is_some() && lift >= 0.1 && max_slip < 0.005;
+    let grasped = held.is_some() && lift >= MIN_LIFT && max_slip < 0.005;
     let (world, _, recorder) = watched.finish();
     if let Some(r) = recorder {
         r.finish()?;
