@@ -39,7 +39,7 @@ impl Default for PickConfig {
         PickConfig {
             camera_size: (640, 480),
             detector: DetectorConfig::default(),
-            approach_height: 0.07,
+            approach_height: 0.10,
             lift_height: 0.08,
             // 10 % of the speed limits left to the feedback of the
             // position loop.
@@ -62,7 +62,7 @@ const FAST_CLOSE_UNTIL: f64 = 0.15;
 const FAST_CLOSE_RATE: f64 = 4.0;
 
 /// The descent onto the ball uses this share of the moves' speed fraction.
-pub const DESCENT_SHARE: f64 = 0.75;
+pub const DESCENT_SHARE: f64 = 0.5;
 
 /// What the brain decided to grasp.
 #[derive(Debug, Clone, Copy)]
