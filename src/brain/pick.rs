@@ -53,13 +53,9 @@ impl Default for PickConfig {
 }
 
 /// The arm holds still this long over the ball before the fingers close
-/// (s): the descent's last tracking error settles.
-pub const SETTLE_BEFORE_CLOSING: f64 = 0.05;
-
-/// The fingers close at [`FAST_CLOSE_RATE`] (rad/s) until this far (rad)
-/// from touching the ball, then at the configured gentle rate.
-const FAST_CLOSE_UNTIL: f64 = 0.15;
-const FAST_CLOSE_RATE: f64 = 4.0;
+/// (s): the descent's last tracking error settles. (0.05 s was tried: in
+/// game sweeps about one pick in 40 then failed to hold the ball.)
+pub const SETTLE_BEFORE_CLOSING: f64 = 0.2;
 
 /// The descent onto the ball uses this share of the moves' speed fraction.
 pub const DESCENT_SHARE: f64 = 0.5;
@@ -151,21 +147,13 @@ pub fn close_until_contact(runner: &mut Runner, radius: f64, cfg: &PickConfig) -
             if *done {
                 continue;
             }
-            // Far from the ball the set-point runs ahead fast (a lag there
-            // is the finger's own, not a touch); near it, gently.
-            let near = s.fingers[i] >= contact - FAST_CLOSE_UNTIL;
-            let lagging = near && answered[i] - s.fingers[i] > cfg.finger_stall_lag;
+            let lagging = answered[i] - s.fingers[i] > cfg.finger_stall_lag;
             let set = &mut runner.fingers[i];
             let arrived = *set >= contact && (s.fingers[i] - contact).abs() < 0.005;
-            let rate = if *set < contact - FAST_CLOSE_UNTIL {
-                FAST_CLOSE_RATE
-            } else {
-                cfg.finger_close_rate
-            };
             if lagging || arrived {
                 *done = true;
             } else {
-                *set = (*set + rate * dt).min(contact);
+                *set = (*set + cfg.finger_close_rate * dt).min(contact);
             }
         }
         if stalled.iter().all(|s| *s) {
