@@ -265,12 +265,11 @@ pub fn fit_flight(
     // still be wrong (the hand or the other ball in the blob): the worst
     // is set aside while any leaves the fit.
     let mut free: Vec<Sighting> = sightings[..sure].to_vec();
-    let mut params;
-    loop {
+    let (mut params, sure_rms) = loop {
         // Each fit starts from the plan: a wrong frame can have led the
         // last one astray (towards the camera, where a flight that images
         // the same is shorter).
-        params = least_squares(
+        let params = least_squares(
             camera,
             flight,
             planned,
@@ -285,40 +284,33 @@ pub fn fit_flight(
             .enumerate()
             .max_by(|a, b| a.1.total_cmp(&b.1))?;
         if err <= LEAVES_PX || free.len() <= MIN_SIGHTINGS {
-            break;
+            break (params, rms(&errors));
         }
         free.remove(worst);
+    };
+    if sure_rms > NOT_A_FIT_PX {
+        return None;
     }
     // Later sightings join while the flight fitted so far explains them
     // as well as it does the sure ones; the first that does not is where
     // the ball hit something.
-    let errors = Problem::new(camera, flight, planned, &free, priors).pixel_errors(&params);
-    let rms = (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt();
-    let leaves = (JOINS_RMS * rms).clamp(JOINS_MIN_PX, LEAVES_PX);
-    let mut next = sure;
-    while next < sightings.len() {
-        let one = Problem::new(camera, flight, planned, &sightings[next..=next], priors);
+    let leaves = (JOINS_RMS * sure_rms).clamp(JOINS_MIN_PX, LEAVES_PX);
+    for next in &sightings[sure..] {
+        let one = Problem::new(camera, flight, planned, std::slice::from_ref(next), priors);
         if one.pixel_errors(&params)[0] > leaves {
             break;
         }
-        free.push(sightings[next]);
+        free.push(*next);
         params = least_squares(camera, flight, planned, &free, priors, params)?;
-        next += 1;
     }
     let kept = free.len();
-    if rms > NOT_A_FIT_PX {
-        return None;
-    }
-    if kept < MIN_SIGHTINGS {
-        return None;
-    }
     let errors = Problem::new(camera, flight, planned, &free, priors).pixel_errors(&params);
     log::debug!(
         "flight fit: {} of {} sightings, errors (px) {errors:.2?}",
         kept,
         sightings.len()
     );
-    let rms_px = (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt();
+    let rms_px = rms(&errors);
     Some(FlightFit {
         start: params.state(planned),
         drag: params.drag,
@@ -326,6 +318,11 @@ pub fn fit_flight(
         kept,
         left_out: sightings.len() - kept,
     })
+}
+
+/// Root mean square of pixel errors.
+fn rms(errors: &[f64]) -> f64 {
+    (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt()
 }
 
 /// The fitted unknowns: the release position and velocity, and the drag
@@ -556,6 +553,21 @@ mod tests {
         out
     }
 
+    /// Fits `seen` of the flight from `planned` and checks that it left
+    /// `left_out` sightings out and sees the landing within 3 mm.
+    fn fits_to_the_landing(cam: &PinholeCamera, planned: &BallState, seen: &[Sighting], left_out: usize) {
+        let (nominal, z) = (flight_model(BallKind::Seed), 0.11);
+        let cross_t = nominal.cross_descending(planned, z, 1e-3, 3.0).unwrap().1;
+        let fit = fit_flight(cam, &nominal, planned, seen, cross_t, &FitPriors::default()).unwrap();
+        assert_eq!(fit.left_out, left_out, "{fit:?}");
+        let got = fit.crossing(&nominal, z).unwrap();
+        let want = truth_crossing(planned, &nominal, z);
+        assert!(
+            (got[0] - want[0]).hypot(got[1] - want[1]) < 0.003,
+            "{got:?} against {want:?}"
+        );
+    }
+
     fn truth_crossing(truth: &BallState, flight: &FlightModel, z: f64) -> [f64; 2] {
         let (c, _) = flight.cross_descending(truth, z, 1e-4, 3.0).unwrap();
         [c.pos.x, c.pos.y]
@@ -623,15 +635,7 @@ mod tests {
                 centroid: c,
             });
         }
-        let cross_t = nominal.cross_descending(&planned, z, 1e-3, 3.0).unwrap().1;
-        let fit = fit_flight(&cam, &nominal, &planned, &seen, cross_t, &FitPriors::default()).unwrap();
-        assert_eq!(fit.left_out, 3, "{fit:?}");
-        let got = fit.crossing(&nominal, z).unwrap();
-        let want = truth_crossing(&planned, &nominal, z);
-        assert!(
-            (got[0] - want[0]).hypot(got[1] - want[1]) < 0.003,
-            "{got:?} against {want:?}"
-        );
+        fits_to_the_landing(&cam, &planned, &seen, 3);
     }
 
     #[test]
@@ -644,23 +648,7 @@ mod tests {
         for k in [12, 20] {
             seen[k].centroid[0] += 40.0;
         }
-        let cross_t = nominal.cross_descending(&planned, z, 1e-3, 3.0).unwrap().1;
-        let fit = fit_flight(
-            &camera(),
-            &nominal,
-            &planned,
-            &seen,
-            cross_t,
-            &FitPriors::default(),
-        )
-        .unwrap();
-        assert_eq!(fit.left_out, 2, "{fit:?}");
-        let got = fit.crossing(&nominal, z).unwrap();
-        let want = truth_crossing(&planned, &nominal, z);
-        assert!(
-            (got[0] - want[0]).hypot(got[1] - want[1]) < 0.003,
-            "{got:?} against {want:?}"
-        );
+        fits_to_the_landing(&camera(), &planned, &seen, 2);
     }
 
     #[test]
