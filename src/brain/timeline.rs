@@ -19,9 +19,6 @@ pub enum Phase {
     Grasp,
     /// Up from the table with the ball.
     Lift,
-    /// Still while it plans the throw (the imagined world starts from what
-    /// it senses).
-    Plan,
     /// To the swing's start, still.
     WindUp,
     /// Accelerating to the release.
@@ -35,13 +32,12 @@ pub enum Phase {
 
 impl Phase {
     /// The phases of a pick-to-release cycle, in order.
-    pub const CYCLE: [Phase; 8] = [
+    pub const CYCLE: [Phase; 7] = [
         Phase::Park,
         Phase::Look,
         Phase::Reach,
         Phase::Grasp,
         Phase::Lift,
-        Phase::Plan,
         Phase::WindUp,
         Phase::Swing,
     ];
