@@ -180,6 +180,11 @@ pub enum Error {
     #[error("no ball found in the overhead image")]
     NoBallDetected,
 
+    /// Balls were seen, but none where the hand can take it from above
+    /// (e.g. one lying at the far end of the table).
+    #[error("no ball in reach: {seen} seen, the nearest {nearest_m:.3} m from the base")]
+    NoBallInReach { seen: usize, nearest_m: f64 },
+
     /// The hand closed but holds no ball.
     #[error("the hand closed on nothing: no ball at the grip point")]
     GraspFailed,

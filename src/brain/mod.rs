@@ -334,7 +334,9 @@ impl<T: ThrowPlanner> Player<T> {
                 break;
             }
             let mut belief = match self.pick_from(runner, &frame, cups.clone(), log) {
-                Err(crate::Error::NoBallDetected) if misses_in_a_row < 5 => {
+                Err(crate::Error::NoBallDetected | crate::Error::NoBallInReach { .. })
+                    if misses_in_a_row < 5 =>
+                {
                     misses_in_a_row += 1;
                     runner.enter(Phase::Wait);
                     runner.wait(1.0)?;

@@ -69,21 +69,30 @@ pub struct PickPlan {
     pub lift: Joints,
 }
 
-/// Brain: the nearest detected ball and the joint targets to pick it.
+/// Brain: the nearest detected ball the hand can take from above, and the
+/// joint targets to pick it. Balls out of reach (one at the far end of
+/// the table, say) are passed over, not reached for.
 pub fn plan_pick(detected: &[Vector3<f64>], cfg: &PickConfig) -> Result<PickPlan> {
-    let target = *detected
+    let mut by_distance: Vec<&Vector3<f64>> = detected.iter().collect();
+    by_distance.sort_by(|a, b| a.xy().norm().total_cmp(&b.xy().norm()));
+    let nearest = by_distance.first().ok_or(Error::NoBallDetected)?;
+    by_distance
         .iter()
-        .min_by(|a, b| a.xy().norm().total_cmp(&b.xy().norm()))
-        .ok_or(Error::NoBallDetected)?;
+        .find_map(|&&target| pick_at(target, cfg).ok())
+        .ok_or_else(|| Error::NoBallInReach {
+            seen: detected.len(),
+            nearest_m: nearest.xy().norm(),
+        })
+}
+
+/// The approach, grasp and lift poses over a ball at `target`.
+fn pick_at(target: Vector3<f64>, cfg: &PickConfig) -> Result<PickPlan> {
     let up = |h: f64| target + Vector3::new(0.0, 0.0, h);
-    let approach = kinematics::topdown_ik(&up(cfg.approach_height))?;
-    let grasp = kinematics::topdown_ik(&target)?;
-    let lift = kinematics::topdown_ik(&up(cfg.lift_height))?;
     Ok(PickPlan {
         target,
-        approach,
-        grasp,
-        lift,
+        approach: kinematics::topdown_ik(&up(cfg.approach_height))?,
+        grasp: kinematics::topdown_ik(&target)?,
+        lift: kinematics::topdown_ik(&up(cfg.lift_height))?,
     })
 }
 
@@ -171,4 +180,37 @@ pub fn lift(runner: &mut Runner, plan: &PickPlan, cfg: &PickConfig) -> Result<()
     runner.enter(Phase::Lift);
     runner.move_to(plan.lift, cfg.speed_fraction)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const FAR_END: Vector3<f64> = Vector3::new(2.112, 0.163, 0.025);
+    const NEAR: Vector3<f64> = Vector3::new(0.33, 0.01, 0.025);
+
+    #[test]
+    fn a_ball_out_of_reach_is_passed_over_for_one_in_reach() {
+        let cfg = PickConfig::default();
+        // The far ball is listed first and a nearer one (inside the wrist
+        // offset, right at the base) cannot be taken either.
+        let at_base = Vector3::new(0.02, 0.0, 0.025);
+        let plan = plan_pick(&[FAR_END, at_base, NEAR], &cfg).unwrap();
+        assert_eq!(plan.target, NEAR);
+    }
+
+    #[test]
+    fn only_balls_out_of_reach_is_its_own_error() {
+        let err = plan_pick(&[FAR_END], &PickConfig::default()).unwrap_err();
+        match err {
+            Error::NoBallInReach { seen: 1, nearest_m } => {
+                assert!((nearest_m - FAR_END.xy().norm()).abs() < 1e-12)
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(matches!(
+            plan_pick(&[], &PickConfig::default()),
+            Err(Error::NoBallDetected)
+        ));
+    }
 }
