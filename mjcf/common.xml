@@ -7,8 +7,14 @@
           density="1.2" viscosity="1.8e-5" cone="elliptic" impratio="1"/>
   <size nconmax="200" njmax="600"/>
   <visual>
-    <global offwidth="1280" offheight="960" fovy="45"/>
-    <quality shadowsize="4096" offsamples="4"/>
+    <!-- The offscreen buffer is as large as the frames rendered (640 x 480,
+         the camera's and the video's); larger images (the calibration's
+         1280 x 960) are rendered in windows of it. -->
+    <global offwidth="640" offheight="480" fovy="45"/>
+    <!-- No light casts a shadow (the ring light at the lens leaves none to
+         see), so no shadow map: MuJoCo's default 4096^2 depth texture cost
+         65 MB of each process. -->
+    <quality shadowsize="0" offsamples="4"/>
     <map znear="0.01" zfar="20"/>
     <headlight ambient="0.3 0.3 0.3" diffuse="0.15 0.15 0.15" specular="0.02 0.02 0.02"/>
   </visual>
@@ -45,7 +51,10 @@
   </default>
   <asset>
     <texture name="floor" type="2d" builtin="checker" rgb1="0.32 0.33 0.36" rgb2="0.26 0.27 0.3" width="512" height="512"/>
-    <material name="floor" texture="floor" texrepeat="8 8" reflectance="0.05"/>
+    <!-- A matte floor: a reflective one makes MuJoCo draw every geom a
+         second time, mirrored, in every frame (4x the cost of a small
+         frame under llvmpipe), for a 5 % sheen the robot has no use for. -->
+    <material name="floor" texture="floor" texrepeat="8 8"/>
     <material name="table" rgba="0.1 0.28 0.18 1" specular="0.1" shininess="0.1"/>
     <material name="wood" rgba="0.42 0.3 0.2 1"/>
   </asset>

@@ -161,16 +161,18 @@ pub enum Error {
     #[error("the episode ran past its limit of {limit_s} s of simulated time")]
     TimeLimit { limit_s: f64 },
 
-    /// A requested image does not fit the model's offscreen buffer.
-    #[error(
-        "image size {width}x{height} outside 1x1..{max_width}x{max_height} (the model's offscreen buffer, <visual><global offwidth offheight>)"
-    )]
+    /// A requested image is empty or larger than is ever rendered.
+    #[error("image size {width}x{height} outside 1x1..{max_width}x{max_height}")]
     ImageSize {
         width: u32,
         height: u32,
         max_width: u32,
         max_height: u32,
     },
+
+    /// A window that does not lie in the image it is a window of.
+    #[error("window {}x{} at ({}, {}) is not inside the {}x{} image", window[2], window[3], window[0], window[1], full[0], full[1])]
+    ImageWindow { window: [u32; 4], full: [u32; 2] },
 
     /// A camera ray that never meets the plane the object is on.
     #[error("ray through pixel ({:.1}, {:.1}) misses the plane z = {plane_z}", pixel[0], pixel[1])]

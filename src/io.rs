@@ -8,6 +8,9 @@
 use crate::error::Result;
 use image::RgbImage;
 
+/// A camera's region of interest (the window of the image it reads out).
+pub use crate::mujoco::Window;
+
 /// Six arm joint values, base to wrist.
 pub type Joints = [f64; 6];
 
@@ -57,5 +60,11 @@ pub trait Body {
     /// Applies a command for one control period and advances to the next tick.
     fn send(&mut self, command: &Command) -> Result<()>;
     /// An RGB image from the overhead camera.
-    fn capture(&mut self, width: u32, height: u32) -> Result<RgbImage>;
+    fn capture(&mut self, width: u32, height: u32) -> Result<RgbImage> {
+        self.capture_window(width, height, Window::full(width, height))
+    }
+    /// The `window` of a `width` x `height` image from the overhead
+    /// camera: only the region of interest is read out (and rendered), as
+    /// an industrial camera does to keep up with a fast subject.
+    fn capture_window(&mut self, width: u32, height: u32, window: Window) -> Result<RgbImage>;
 }

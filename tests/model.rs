@@ -139,7 +139,8 @@ fn balls_cups_cameras_and_weld_are_as_specified() {
     }
     assert!(!m.equality_active(seed.ids.grasp));
     let (w, h) = m.offscreen_size();
-    assert!(w >= 1280 && h >= 960);
+    // As large as the frames rendered (larger images are tiled).
+    assert_eq!((w, h), (640, 480));
     // The overhead camera looks straight down.
     let (_, cam) = seed.sim.camera_frame(seed.ids.overhead);
     assert!((cam.column(2) - Vector3::z()).norm() < 1e-9);

@@ -4,7 +4,7 @@ use beerpong::brain::perception::{self, CameraFrame};
 use beerpong::brain::vision::{DetectorConfig, PinholeCamera, detect_balls};
 use beerpong::error::Error;
 use beerpong::harness::evaluation::{detect_report, table_top_z};
-use beerpong::mujoco::Renderer;
+use beerpong::mujoco::{Renderer, View, Window};
 use beerpong::plant::{BallKind, Scene};
 use beerpong::world::World;
 use beerpong::world::placement::{self, PlacementConfig};
@@ -143,6 +143,110 @@ fn a_ball_partly_hidden_by_the_arm_is_located_correctly_or_not_at_all() {
     );
 }
 
+/// The blob centroids (px) of a ball's silhouette in `img` near `at`.
+fn yellow_centroid(img: &image::RgbImage, at: [f64; 2]) -> [f64; 2] {
+    let cam = PinholeCamera::from_pose(
+        img.width(),
+        img.height(),
+        45.0,
+        Vector3::zeros(),
+        nalgebra::Matrix3::identity(),
+    );
+    let d = detect_balls(img, &cam, 0.025, 0.0, &DetectorConfig::default());
+    d.balls
+        .iter()
+        .map(|b| &b.blob)
+        .chain(d.rejected.iter().map(|(b, _)| b))
+        .map(|b| b.centroid)
+        .min_by(|a, b| {
+            (a[0] - at[0])
+                .hypot(a[1] - at[1])
+                .total_cmp(&(b[0] - at[0]).hypot(b[1] - at[1]))
+        })
+        .expect("a yellow blob")
+}
+
+#[test]
+fn a_window_renders_the_pixels_the_full_image_has_there() {
+    let mut scene = Scene::load(BallKind::Seed).unwrap();
+    placement::set_up(&mut scene, 5, &PlacementConfig::default()).unwrap();
+    let mut renderer = Renderer::new(scene.sim.model()).unwrap();
+    let view = View::Fixed(scene.ids.overhead);
+    // Twice the offscreen buffer: the full image is rendered in tiles.
+    let (w, h) = (1280, 960);
+    assert_eq!(renderer.max_size(), (640, 480));
+    let (full, _) = renderer.render_view(&scene.sim, view, w, h, false).unwrap();
+    let camera = PinholeCamera::from_model(&scene.sim, scene.ids.overhead, w, h);
+    let ball = camera.project(&scene.true_ball_position(0)).unwrap();
+    let window = Window::around(ball, 50.0, (w, h), 2).unwrap();
+    let (part, _) = renderer
+        .render_window(&scene.sim, view, (w, h), window, false)
+        .unwrap();
+    assert_eq!(part.dimensions(), (window.width, window.height));
+    let crop = image::imageops::crop_imm(&full, window.x, window.y, window.width, window.height).to_image();
+    // Rasterised through a narrowed frustum the pixels agree but for
+    // rounding on a few edges.
+    let differ = crop
+        .pixels()
+        .zip(part.pixels())
+        .filter(|(a, b)| a.0.iter().zip(b.0).any(|(x, y)| x.abs_diff(y) > 2))
+        .count();
+    assert!(
+        differ * 200 < crop.len() / 3,
+        "{differ} of {} pixels differ",
+        crop.len() / 3
+    );
+    let (a, b) = (
+        yellow_centroid(&full, ball),
+        yellow_centroid(&part, [ball[0] - window.x as f64, ball[1] - window.y as f64]),
+    );
+    let (du, dv) = (b[0] + window.x as f64 - a[0], b[1] + window.y as f64 - a[1]);
+    assert!(du.hypot(dv) < 0.01, "centroid moved by ({du:.4}, {dv:.4}) px");
+    // A window off the image is refused.
+    let off = Window {
+        x: 1200,
+        y: 0,
+        width: 100,
+        height: 10,
+    };
+    let err = renderer
+        .render_window(&scene.sim, view, (w, h), off, false)
+        .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::ImageWindow {
+                window: [1200, 0, 100, 10],
+                full: [1280, 960]
+            }
+        ),
+        "{err:?}"
+    );
+    // A window of an image much larger than the buffer.
+    let far = Window {
+        x: 1500,
+        y: 900,
+        width: 64,
+        height: 64,
+    };
+    let (part, _) = renderer
+        .render_window(&scene.sim, view, (2560, 1920), far, false)
+        .unwrap();
+    assert_eq!(part.dimensions(), (64, 64));
+}
+
+#[test]
+fn window_around_a_point_is_aligned_and_cut_to_the_image() {
+    let w = Window::around([100.3, 50.7], 20.0, (640, 480), 4).unwrap();
+    assert_eq!((w.x % 4, w.y % 4), (0, 0));
+    assert!(w.x as f64 <= 80.3 && (w.x + w.width) as f64 >= 120.3, "{w:?}");
+    assert!(w.y as f64 <= 30.7 && (w.y + w.height) as f64 >= 70.7, "{w:?}");
+    let edge = Window::around([5.0, 470.0], 20.0, (640, 480), 4).unwrap();
+    assert_eq!((edge.x, edge.y + edge.height), (0, 480));
+    assert_eq!(Window::around([-100.0, 10.0], 20.0, (640, 480), 4), None);
+    assert_eq!(Window::around([f64::NAN, 10.0], 20.0, (640, 480), 4), None);
+}
+
 #[test]
 fn renders_are_upright_sized_and_have_metric_depth() {
     let mut scene = Scene::load(BallKind::Seed).unwrap();
@@ -170,15 +274,15 @@ fn renders_are_upright_sized_and_have_metric_depth() {
         let expected = -(camera.rotation.transpose() * (p - camera.position)).z - 0.025;
         assert!((d - expected).abs() < 0.01, "depth on ball {d} vs {expected}");
     }
-    let err = renderer.render(&scene.sim, cam, 4000, 3000, false).unwrap_err();
+    let err = renderer.render(&scene.sim, cam, 20000, 30, false).unwrap_err();
     assert!(
         matches!(
             err,
             Error::ImageSize {
-                width: 4000,
-                height: 3000,
-                max_width: 1280,
-                max_height: 960
+                width: 20000,
+                height: 30,
+                max_width: 16384,
+                max_height: 16384
             }
         ),
         "{err:?}"

@@ -21,8 +21,9 @@ use crate::brain::clearance;
 use crate::brain::kinematics::{self, IkOptions, Joints};
 use crate::brain::knowledge::Knowledge;
 use crate::brain::runner::{FINGERS_OPEN, Runner};
-use crate::brain::vision::{DetectorConfig, PinholeCamera, detect_balls};
+use crate::brain::vision::{DetectorConfig, PinholeCamera, ball_coloured_blobs};
 use crate::error::{Error, Result};
+use crate::io::Window;
 use crate::layout::Table;
 use nalgebra::{
     DMatrix, DVector, Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3,
@@ -219,20 +220,23 @@ pub fn calibrate(runner: &mut Runner, knowledge: &Knowledge, cfg: &CalibrationCo
         runner.wait(cfg.settle_s)?;
         let q = runner.sense().q;
         let ball = (kinematics::forward(&q) * Point3::from(*ball_in_ee)).coords;
-        let image = runner.capture(w, h)?;
         let Some(expected) = nominal.sphere_centroid(&ball, radius) else {
             continue;
         };
         let expected_area = nominal.sphere_area(&ball, radius);
-        // Every yellow blob, taken or set aside by the table-top detector
-        // (which expects balls on the table): the held ball is the one
-        // nearest where the nominal camera would see it.
-        // (The camera only sorts blobs into taken and set aside; both are
-        // looked at, so the nominal one does.)
-        let dets = detect_balls(&image, &nominal, radius, 0.0, &cfg.detector);
-        // A whole ball's silhouette, no farther from where the nominal
-        // camera would see it than the mount's tolerance allows.
-        let whole = |b: &&crate::brain::vision::blobs::Blob| {
+        let search_px = cfg.search_radius_px * w as f64 / 640.0;
+        // Only the window the search can reach is read out: the search, the
+        // silhouette's radius (up to the area's upper bound) and a margin.
+        let half = search_px + (cfg.area_ratio.1 * expected_area / std::f64::consts::PI).sqrt() + 4.0;
+        let Some(window) = Window::around(expected, half, (w, h), cfg.detector.search_stride) else {
+            continue;
+        };
+        let image = runner.capture_window(w, h, window)?;
+        // Every yellow blob (the table-top detector expects balls on the
+        // table): the held ball is the one nearest where the nominal camera
+        // would see it, a whole ball's silhouette, no farther from there
+        // than the mount's tolerance allows.
+        let whole = |b: &crate::brain::vision::blobs::Blob| {
             let ratio = b.area as f64 / expected_area;
             ratio >= cfg.area_ratio.0
                 && ratio <= cfg.area_ratio.1
@@ -242,13 +246,13 @@ pub fn calibrate(runner: &mut Runner, knowledge: &Knowledge, cfg: &CalibrationCo
         let distance = |b: &crate::brain::vision::blobs::Blob| {
             (b.centroid[0] - expected[0]).hypot(b.centroid[1] - expected[1])
         };
-        let blob = dets
-            .balls
+        let blob = ball_coloured_blobs(&image, &cfg.detector)
             .iter()
-            .map(|d| &d.blob)
-            .chain(dets.rejected.iter().map(|(b, _)| b))
+            // Cut by the window's edge: not whole in the window.
+            .filter(|b| !b.touches_border(window.width, window.height))
+            .map(|b| b.shifted(window.x, window.y))
             .filter(whole)
-            .filter(|b| distance(b) <= cfg.search_radius_px * w as f64 / 640.0)
+            .filter(|b| distance(b) <= search_px)
             .min_by(|a, b| distance(a).total_cmp(&distance(b)));
         let Some(blob) = blob else { continue };
         let area_ratio = blob.area as f64 / expected_area;

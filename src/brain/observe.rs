@@ -16,10 +16,10 @@
 //! are not free flight.
 
 use crate::brain::ballistics::{BallState, FlightModel};
-use crate::brain::perception::CameraFrame;
 use crate::brain::runner::Runner;
-use crate::brain::vision::{DetectorConfig, PinholeCamera, detect_balls};
+use crate::brain::vision::{DetectorConfig, PinholeCamera, ball_coloured_blobs};
 use crate::error::Result;
+use crate::io::Window;
 use nalgebra::{DMatrix, DVector, Vector3};
 
 /// The ball's silhouette centroid in one frame, `t` seconds after the
@@ -92,6 +92,7 @@ fn in_view(camera: &PinholeCamera, p: &Vector3<f64>, radius: f64) -> bool {
 
 /// The ball's silhouette centroid in one frame: the yellow blob nearest
 /// where the camera would see the planned position, within [`GATE_PX`].
+/// Only the window the gate can reach is read out of the camera.
 fn sight(
     runner: &mut Runner,
     camera: &PinholeCamera,
@@ -101,20 +102,20 @@ fn sight(
     let Some(expected) = camera.sphere_centroid(planned, radius) else {
         return Ok(None);
     };
-    let frame = CameraFrame {
-        image: runner.capture(camera.width, camera.height)?,
-        camera: camera.clone(),
-        render_ms: 0.0,
+    let (w, h) = (camera.width, camera.height);
+    // The gate, the silhouette's radius and a margin so that a blob in the
+    // gate is wholly in the window.
+    let half = GATE_PX + camera.focal * radius / (camera.position - planned).norm() + 4.0;
+    let cfg = DetectorConfig::default();
+    let Some(window) = Window::around(expected, half, (w, h), cfg.search_stride) else {
+        return Ok(None);
     };
-    // The table-top detector sets a flying ball aside (wrong size for the
-    // table); every yellow blob is looked at.
-    let dets = detect_balls(&frame.image, camera, radius, 0.0, &DetectorConfig::default());
+    let image = runner.capture_window(w, h, window)?;
     let distance = |c: [f64; 2]| (c[0] - expected[0]).hypot(c[1] - expected[1]);
-    let nearest = dets
-        .balls
+    // A flying ball is no table-top ball: every yellow blob is looked at.
+    let nearest = ball_coloured_blobs(&image, &cfg)
         .iter()
-        .map(|d| d.blob.centroid)
-        .chain(dets.rejected.iter().map(|(b, _)| b.centroid))
+        .map(|b| b.shifted(window.x, window.y).centroid)
         .filter(|c| distance(*c) < GATE_PX)
         .min_by(|a, b| distance(*a).total_cmp(&distance(*b)));
     Ok(nearest)

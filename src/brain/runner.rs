@@ -7,7 +7,7 @@ use crate::brain::kinematics::Joints;
 use crate::brain::limits::Limits;
 use crate::brain::timeline::{Phase, Timeline};
 use crate::error::{LimitKind, Result};
-use crate::io::{Body, Command, Observation};
+use crate::io::{Body, Command, Observation, Window};
 
 pub use crate::plant::gripper::{FINGERS_CLOSED, FINGERS_OPEN};
 
@@ -107,6 +107,11 @@ impl<'a> Runner<'a> {
     /// An overhead camera image.
     pub fn capture(&mut self, width: u32, height: u32) -> Result<image::RgbImage> {
         self.body.capture(width, height)
+    }
+
+    /// The `window` of an overhead camera image (its region of interest).
+    pub fn capture_window(&mut self, width: u32, height: u32, window: Window) -> Result<image::RgbImage> {
+        self.body.capture_window(width, height, window)
     }
 
     /// One control tick towards the desired state. The feedback compares

@@ -5,7 +5,7 @@
 
 use crate::brain::knowledge;
 use crate::error::{Error, Result};
-use crate::io::{Body, Command, Observation};
+use crate::io::{Body, Command, Observation, Window};
 use crate::plant::{BallKind, Scene};
 use image::RgbImage;
 use nalgebra::{Point3, Vector3};
@@ -149,7 +149,7 @@ impl Body for Twin {
         self.scene.step_under(&acting)
     }
 
-    fn capture(&mut self, _width: u32, _height: u32) -> Result<RgbImage> {
+    fn capture_window(&mut self, _width: u32, _height: u32, _window: Window) -> Result<RgbImage> {
         Err(Error::NoCamera {
             what: "the brain's imagined world",
         })

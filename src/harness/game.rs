@@ -11,7 +11,7 @@ use crate::brain::timeline::Cycle;
 use crate::brain::{Brain, Goal};
 use crate::error::Result;
 use crate::harness::video::Recorder;
-use crate::io::{Body, Command, Observation};
+use crate::io::{Body, Command, Observation, Window};
 use crate::layout::Layout;
 use crate::plant::BallKind;
 use crate::world::World;
@@ -294,8 +294,8 @@ impl Body for Referee<'_> {
         self.after_step()
     }
 
-    fn capture(&mut self, width: u32, height: u32) -> Result<RgbImage> {
-        self.world.capture(width, height)
+    fn capture_window(&mut self, width: u32, height: u32, window: Window) -> Result<RgbImage> {
+        self.world.capture_window(width, height, window)
     }
 }
 

@@ -6,7 +6,7 @@
 use crate::error::Result;
 use crate::harness::play::TrajectoryRow;
 use crate::harness::video::Recorder;
-use crate::io::{Body, Command, Observation};
+use crate::io::{Body, Command, Observation, Window};
 use crate::world::World;
 use image::RgbImage;
 
@@ -136,7 +136,7 @@ impl Body for Watched<'_> {
         self.after_step()
     }
 
-    fn capture(&mut self, width: u32, height: u32) -> Result<RgbImage> {
-        self.world.capture(width, height)
+    fn capture_window(&mut self, width: u32, height: u32, window: Window) -> Result<RgbImage> {
+        self.world.capture_window(width, height, window)
     }
 }

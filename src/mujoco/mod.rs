@@ -40,7 +40,7 @@ pub mod sys {
 pub use gl::{GlBackend, GlContext};
 pub use ids::{ActuatorId, BodyId, CameraId, ElementId, EqualityId, GeomId, JointId, SiteId};
 pub use model::{Cone, EqualityKind, Integrator, JointKind, Model, Options};
-pub use render::{DepthImage, Renderer, View};
+pub use render::{DepthImage, Renderer, View, Window};
 pub use simulation::{ModelValues, Simulation, Warning, step_seconds_on_this_thread};
 pub use vfs::Vfs;
 

@@ -29,6 +29,62 @@ pub enum View {
     },
 }
 
+/// A window of an image, as a camera's region of interest: columns
+/// `x..x + width` and rows `y..y + height`, row 0 at the top. Rendering
+/// only the window costs a fraction of the full frame's pixels, and the
+/// window may lie in an image larger than the offscreen buffer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Window {
+    pub x: u32,
+    pub y: u32,
+    pub width: u32,
+    pub height: u32,
+}
+
+impl Window {
+    /// The whole of a `width` x `height` image.
+    pub fn full(width: u32, height: u32) -> Window {
+        Window {
+            x: 0,
+            y: 0,
+            width,
+            height,
+        }
+    }
+
+    /// The window of half-size `half` (px) around `centre`, its corner on
+    /// a multiple of `align`, cut to a `width` x `height` image; `None`
+    /// where nothing of it is in the image.
+    pub fn around(centre: [f64; 2], half: f64, (width, height): (u32, u32), align: u32) -> Option<Window> {
+        let align = align.max(1);
+        let span = |c: f64, size: u32| {
+            let lo = ((c - half).floor().max(0.0) as u32) / align * align;
+            let hi = ((c + half).ceil().min(size as f64)).max(0.0) as u32;
+            (hi > lo && c.is_finite()).then_some((lo, hi - lo))
+        };
+        let (x, w) = span(centre[0], width)?;
+        let (y, h) = span(centre[1], height)?;
+        Some(Window {
+            x,
+            y,
+            width: w,
+            height: h,
+        })
+    }
+
+    /// Whether it lies in a `width` x `height` image and is not empty.
+    fn fits(&self, width: u32, height: u32) -> bool {
+        self.width > 0
+            && self.height > 0
+            && self.x.checked_add(self.width).is_some_and(|r| r <= width)
+            && self.y.checked_add(self.height).is_some_and(|b| b <= height)
+    }
+}
+
+/// Largest image side rendered (tiled), as GL's usual texture limit: a
+/// bound on what a typo in a size can allocate.
+pub const MAX_IMAGE_SIDE: u32 = 16384;
+
 /// Owns MuJoCo's visual scene, options and rendering context (and the GL
 /// context they live in). Dropping it frees them in order, with the GL
 /// context current.
@@ -112,7 +168,7 @@ impl Renderer {
         &self.gl.description
     }
 
-    /// Largest image size this renderer can produce.
+    /// Size of the offscreen buffer: larger images are rendered in tiles.
     pub fn max_size(&self) -> (u32, u32) {
         self.max_size
     }
@@ -139,6 +195,68 @@ impl Renderer {
         height: u32,
         with_depth: bool,
     ) -> Result<(RgbImage, Option<DepthImage>)> {
+        self.render_window(
+            sim,
+            view,
+            (width, height),
+            Window::full(width, height),
+            with_depth,
+        )
+    }
+
+    /// The `window` of the `full`-size image from `view`: the pixels the
+    /// full image has there. A window larger than the offscreen buffer is
+    /// rendered tile by tile.
+    pub fn render_window(
+        &mut self,
+        sim: &Simulation,
+        view: View,
+        full: (u32, u32),
+        window: Window,
+        with_depth: bool,
+    ) -> Result<(RgbImage, Option<DepthImage>)> {
+        let (mw, mh) = self.max_size;
+        if window.width <= mw && window.height <= mh {
+            return self.render_tile(sim, view, full, window, with_depth);
+        }
+        let (width, height) = (window.width, window.height);
+        if width > MAX_IMAGE_SIDE || height > MAX_IMAGE_SIDE {
+            return Err(Error::ImageSize {
+                width,
+                height,
+                max_width: MAX_IMAGE_SIDE,
+                max_height: MAX_IMAGE_SIDE,
+            });
+        }
+        let mut rgb = RgbImage::new(width, height);
+        let mut depth = with_depth.then(|| DepthImage::new(width, height));
+        for y in (0..height).step_by(mh as usize) {
+            for x in (0..width).step_by(mw as usize) {
+                let tile = Window {
+                    x: window.x + x,
+                    y: window.y + y,
+                    width: mw.min(width - x),
+                    height: mh.min(height - y),
+                };
+                let (t_rgb, t_depth) = self.render_tile(sim, view, full, tile, with_depth)?;
+                image::imageops::replace(&mut rgb, &t_rgb, x.into(), y.into());
+                if let (Some(d), Some(t)) = (depth.as_mut(), t_depth) {
+                    image::imageops::replace(d, &t, x.into(), y.into());
+                }
+            }
+        }
+        Ok((rgb, depth))
+    }
+
+    /// A window that fits the offscreen buffer.
+    fn render_tile(
+        &mut self,
+        sim: &Simulation,
+        view: View,
+        full: (u32, u32),
+        window: Window,
+        with_depth: bool,
+    ) -> Result<(RgbImage, Option<DepthImage>)> {
         let m = sim.model();
         if (m.ngeom(), m.ncam(), m.nbody()) != self.layout {
             return Err(Error::LayoutMismatch {
@@ -147,12 +265,19 @@ impl Renderer {
         }
         let mut cam = mjv_camera(m, view)?;
         let (mw, mh) = self.max_size;
+        let (width, height) = (window.width, window.height);
         if width == 0 || height == 0 || width > mw || height > mh {
             return Err(Error::ImageSize {
                 width,
                 height,
                 max_width: mw,
                 max_height: mh,
+            });
+        }
+        if !window.fits(full.0, full.1) || full.0 > i32::MAX as u32 || full.1 > i32::MAX as u32 {
+            return Err(Error::ImageWindow {
+                window: [window.x, window.y, width, height],
+                full: [full.0, full.1],
             });
         }
         self.gl.make_current()?;
@@ -166,7 +291,8 @@ impl Renderer {
         };
         // SAFETY: model, data, options, camera, scene and context are valid
         // and made for this model (layout checked above); the GL context is
-        // current; the pixel buffers hold w*h*3 bytes and w*h floats.
+        // current; the window fits the offscreen buffer and the full image
+        // (checked above); the pixel buffers hold w*h*3 bytes and w*h floats.
         // mjv_updateScene takes mjData* but only reads it.
         let code = unsafe {
             sys::bp_render_offscreen(
@@ -176,6 +302,10 @@ impl Renderer {
                 &mut cam,
                 self.scene.as_mut(),
                 self.context.as_mut(),
+                full.0 as i32,
+                full.1 as i32,
+                window.x as i32,
+                window.y as i32,
                 width as i32,
                 height as i32,
                 rgb.as_mut_ptr(),

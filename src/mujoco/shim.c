@@ -170,12 +170,31 @@ int bp_make_context(const mjModel* m, mjrContext* con, int fontscale) {
   return failed;
 }
 
+// Narrows each eye's frustum to the window (x, y, width, height) of a
+// full_width x full_height image: mjr_render then sets the left and right
+// planes from the window's aspect around the new centre.
+static void narrow_frustum(mjvScene* scn, int full_width, int full_height, int x, int y,
+                           int width, int height) {
+  for (int i = 0; i < 2; i++) {
+    mjvGLCamera* c = scn->camera + i;
+    float pixel = (c->frustum_top - c->frustum_bottom) / (float)full_height;
+    float left = c->frustum_center - 0.5f * pixel * (float)full_width;
+    float top = c->frustum_top;
+    c->frustum_center = left + pixel * ((float)x + 0.5f * (float)width);
+    c->frustum_top = top - pixel * (float)y;
+    c->frustum_bottom = top - pixel * (float)(y + height);
+  }
+}
+
 int bp_render_offscreen(const mjModel* m, mjData* d, const mjvOption* opt, mjvCamera* cam,
-                        mjvScene* scn, mjrContext* con, int width, int height,
-                        unsigned char* rgb, float* depth) {
+                        mjvScene* scn, mjrContext* con, int full_width, int full_height,
+                        int x, int y, int width, int height, unsigned char* rgb, float* depth) {
   mjrRect viewport = {0, 0, width, height};
   GUARDED(
     mjv_updateScene(m, d, opt, NULL, cam, mjCAT_ALL, scn);
+    if (x != 0 || y != 0 || width != full_width || height != full_height) {
+      narrow_frustum(scn, full_width, full_height, x, y, width, height);
+    }
     mjr_setBuffer(mjFB_OFFSCREEN, con);
     mjr_render(viewport, scn, con);
     mjr_readPixels(rgb, depth, viewport, con)

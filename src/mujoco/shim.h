@@ -43,11 +43,14 @@ int bp_jac_site(const mjModel* m, const mjData* d, mjtNum* jacp, mjtNum* jacr, i
 // Rendering (needs a current OpenGL context on the calling thread).
 int bp_make_scene(const mjModel* m, mjvScene* scn, int maxgeom);
 int bp_make_context(const mjModel* m, mjrContext* con, int fontscale);
-// Updates the scene from (m, d) for a fixed camera, renders into the
-// offscreen buffer and reads back `width` x `height` pixels (bottom row
-// first); `depth` may be NULL.
+// Updates the scene from (m, d) for a camera, renders into the offscreen
+// buffer the window of `width` x `height` pixels at column `x`, row `y`
+// (from the top) of a `full_width` x `full_height` image, and reads it
+// back (bottom row first); `depth` may be NULL. The window is the full
+// image's frustum cut down to it (as a camera's region of interest), so
+// its pixels are those the full image has there.
 int bp_render_offscreen(const mjModel* m, mjData* d, const mjvOption* opt, mjvCamera* cam,
-                        mjvScene* scn, mjrContext* con, int width, int height,
-                        unsigned char* rgb, float* depth);
+                        mjvScene* scn, mjrContext* con, int full_width, int full_height,
+                        int x, int y, int width, int height, unsigned char* rgb, float* depth);
 
 #endif

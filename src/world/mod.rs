@@ -19,8 +19,8 @@ pub mod sensor_noise;
 pub mod uncertainty;
 
 use crate::error::{Error, Result};
-use crate::io::{Body, Command, Observation};
-use crate::mujoco::Renderer;
+use crate::io::{Body, Command, Observation, Window};
+use crate::mujoco::{Renderer, View};
 use crate::plant::{BallKind, NUM_BALLS, Scene};
 use image::RgbImage;
 use nalgebra::Vector3;
@@ -195,14 +195,15 @@ impl Body for World {
         Ok(())
     }
 
-    fn capture(&mut self, width: u32, height: u32) -> Result<RgbImage> {
+    fn capture_window(&mut self, width: u32, height: u32, window: Window) -> Result<RgbImage> {
         let Some(renderer) = self.camera.as_mut() else {
             return Err(Error::NoCamera {
                 what: "this world (made without with_camera)",
             });
         };
         let overhead = self.scene.ids.overhead;
-        let (mut image, _) = renderer.render(&self.scene.sim, overhead, width, height, false)?;
+        let view = View::Fixed(overhead);
+        let (mut image, _) = renderer.render_window(&self.scene.sim, view, (width, height), window, false)?;
         let s = &mut self.sensors;
         sensor_noise::degrade(
             &mut image,

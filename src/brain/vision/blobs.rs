@@ -44,6 +44,17 @@ impl Blob {
         }
     }
 
+    /// The blob as seen in an image of which its own is the window at
+    /// column `x`, row `y`.
+    pub fn shifted(&self, x: u32, y: u32) -> Blob {
+        let [u0, v0, u1, v1] = self.bbox;
+        Blob {
+            centroid: [self.centroid[0] + f64::from(x), self.centroid[1] + f64::from(y)],
+            bbox: [u0 + x, v0 + y, u1 + x, v1 + y],
+            ..*self
+        }
+    }
+
     /// Whether the blob touches the image border (it may be cut off).
     pub fn touches_border(&self, width: u32, height: u32) -> bool {
         self.bbox[0] == 0 || self.bbox[1] == 0 || self.bbox[2] + 1 >= width || self.bbox[3] + 1 >= height

@@ -98,17 +98,8 @@ pub fn detect_balls(
     table_z: f64,
     cfg: &DetectorConfig,
 ) -> Detections {
-    // Balls are several pixels across at any supported resolution, so a
-    // search grid of `stride` finds them all without thresholding every pixel.
-    let stride = cfg.search_stride.max(1);
-    let (w, raw) = (img.width() as usize, img.as_raw());
-    let table = ColourTable::for_range(&cfg.colour);
-    let inside = |x: u32, y: u32| {
-        let i = 3 * (y as usize * w + x as usize);
-        table.contains(raw[i], raw[i + 1], raw[i + 2])
-    };
     let mut out = Detections::default();
-    for blob in sparse_components(img.width(), img.height(), stride, inside) {
+    for blob in ball_coloured_blobs(img, cfg) {
         match judge(&blob, img, camera, radius, table_z, cfg) {
             Ok(d) => out.balls.push(d),
             Err(r) => out.rejected.push((blob, r)),
@@ -121,6 +112,22 @@ pub fn detect_balls(
             .then(a.blob.centroid[1].total_cmp(&b.blob.centroid[1]))
     });
     out
+}
+
+/// Every blob of the balls' colour in `img`, whatever its size or shape
+/// (for a ball in the air or in the hand, which the table-top checks of
+/// [`detect_balls`] set aside).
+pub fn ball_coloured_blobs(img: &RgbImage, cfg: &DetectorConfig) -> Vec<Blob> {
+    // Balls are several pixels across at any supported resolution, so a
+    // search grid of `stride` finds them all without thresholding every pixel.
+    let stride = cfg.search_stride.max(1);
+    let (w, raw) = (img.width() as usize, img.as_raw());
+    let table = ColourTable::for_range(&cfg.colour);
+    let inside = |x: u32, y: u32| {
+        let i = 3 * (y as usize * w + x as usize);
+        table.contains(raw[i], raw[i + 1], raw[i + 2])
+    };
+    sparse_components(img.width(), img.height(), stride, inside)
 }
 
 fn judge(

@@ -13,4 +13,6 @@ pub mod hsv;
 
 pub use camera::PinholeCamera;
 pub use cups::{CupConfig, CupSpec, DetectedCup, detect_cups};
-pub use detector::{Detection, Detections, DetectorConfig, Rejection, annotate, detect_balls};
+pub use detector::{
+    Detection, Detections, DetectorConfig, Rejection, annotate, ball_coloured_blobs, detect_balls,
+};
