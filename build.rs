@@ -1,5 +1,6 @@
-//! Generates raw bindings to Debian's MuJoCo 2.2.2 and builds the C shim that
-//! turns `mju_error` into a recoverable error (see `src/mujoco/shim.c`).
+//! Generates raw bindings to Debian's MuJoCo 2.2.2, builds the C shim that
+//! turns `mju_error` into a recoverable error (see `src/mujoco/shim.c`), and
+//! lists the files of `mjcf/` for the binary to carry (`plant::mjcf`).
 
 use std::path::{Path, PathBuf};
 
@@ -57,4 +58,32 @@ fn main() {
     bindings
         .write_to_file(out.join("mujoco_sys.rs"))
         .expect("write bindings to OUT_DIR");
+    embed_mjcf(&out);
+}
+
+/// Writes `mjcf_files.rs`: every file of `mjcf/` as `(name, bytes)`, read
+/// in at compile time (`include_bytes!`), so that the binary needs no
+/// source tree at run time.
+fn embed_mjcf(out: &Path) {
+    println!("cargo:rerun-if-changed=mjcf");
+    let dir = Path::new(&std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets it")).join("mjcf");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()))
+        .map(|entry| entry.expect("a readable mjcf/ entry").path())
+        .filter(|path| path.is_file())
+        .collect();
+    files.sort();
+    let mut code = String::from("&[\n");
+    for path in &files {
+        let name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .expect("UTF-8 file names in mjcf/");
+        code.push_str(&format!(
+            "    ({name:?}, include_bytes!({:?})),\n",
+            path.display().to_string()
+        ));
+    }
+    code.push_str("]\n");
+    std::fs::write(out.join("mjcf_files.rs"), code).expect("write mjcf_files.rs to OUT_DIR");
 }

@@ -94,6 +94,15 @@ pub enum Error {
     #[error("cannot load model {}: {message}", path.display())]
     Load { path: PathBuf, message: String },
 
+    /// A scene file that another includes is not well-formed XML (MuJoCo's
+    /// message names only the including line).
+    #[error("cannot load model {}: {} is broken: {message}", root.display(), file.display())]
+    BrokenInclude {
+        root: PathBuf,
+        file: PathBuf,
+        message: String,
+    },
+
     /// MuJoCo raised a fatal error (`mju_error`) inside a call; the call was
     /// abandoned and the simulation state must be reset before further use.
     #[error("MuJoCo error in {call}: {message}")]
@@ -280,6 +289,11 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+
+    /// An export would replace a file that differs from what it writes
+    /// (an edited scene file, say).
+    #[error("{} exists and differs from the built-in file; --force replaces it", path.display())]
+    WouldOverwrite { path: PathBuf },
 
     /// A worker thread of a sweep panicked.
     #[error("a sweep worker panicked")]

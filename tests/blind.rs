@@ -53,7 +53,7 @@ fn a_drag_the_brain_does_not_know_makes_it_fall_short_by_what_the_physics_says()
     });
     let kind = BallKind::Pingpong;
     let (seed, target) = (21, 4);
-    let nominal = episode(&kind.scene_path(), kind, seed, target);
+    let nominal = episode(&common::source_mjcf().join(kind.scene_file()), kind, seed, target);
     let draggy = episode(&dir.path().join("scene_pingpong.xml"), kind, seed, target);
     // The brain planned the same throw: it cannot know the drag. (Not bit
     // for bit: the held ball's drag nudges the arm during the lift, which
@@ -198,7 +198,7 @@ fn the_brain_cannot_name_the_world_or_the_harness() {
         "Watched",
         "scene.xml",
         "scene_pingpong.xml",
-        "scene_path",
+        "scene_file",
         // The world's side of the scene assembly (`plant::equipment`).
         "Side::World",
         "cups_file",

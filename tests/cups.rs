@@ -6,7 +6,7 @@
 
 use beerpong::brain::vision::CupConfig;
 use beerpong::harness::evaluation::{CupSummary, CupsReport, cup_report};
-use beerpong::plant::{BallKind, SEED_RACK_CUPS, Scene, mjcf_dir};
+use beerpong::plant::{BallKind, SEED_RACK_CUPS, Scene};
 use beerpong::world::World;
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
@@ -102,6 +102,10 @@ fn the_checks_alone_keep_only_the_real_cups() {
 
 /// A copy of the stock MJCF in `dir` with cup 0 (its bottom, walls and
 /// sites) moved by (dx, dy); returns the seed-ball scene file.
+fn mjcf_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("mjcf")
+}
+
 fn with_cup0_moved(dir: &Path, dx: f64, dy: f64) -> PathBuf {
     for entry in std::fs::read_dir(mjcf_dir()).unwrap() {
         let entry = entry.unwrap();

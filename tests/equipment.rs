@@ -4,13 +4,14 @@
 //! them after a change to the generator.
 
 use beerpong::layout::{Layout, Rack, Table};
-use beerpong::plant::{BallKind, Scene, equipment, mjcf_dir};
+use beerpong::plant::{BallKind, Scene, equipment};
+use std::path::Path;
 
 #[test]
 fn the_equipment_files_are_what_the_generator_writes() {
     let write = std::env::var_os("BEERPONG_WRITE_MJCF").is_some();
     for (name, text) in equipment::all_files() {
-        let path = mjcf_dir().join(&name);
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("mjcf").join(&name);
         if write {
             std::fs::write(&path, &text).unwrap();
         }

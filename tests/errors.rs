@@ -56,7 +56,7 @@ fn unknown_body_in_valid_xml_carries_mujocos_message() {
 
 #[test]
 fn unknown_names_are_errors_naming_kind_and_name() {
-    let model = Model::from_xml(BallKind::Seed.scene_path()).unwrap();
+    let model = beerpong::plant::world_model(BallKind::Seed, Default::default()).unwrap();
     let err = model.body("ghost").unwrap_err();
     assert_eq!(err.to_string(), "no body named `ghost` in the model");
     let err = model.camera("nope").unwrap_err();

@@ -167,7 +167,8 @@ fn changed_gravity_changes_the_fall() {
 fn state_cannot_be_copied_between_different_layouts() {
     let dir = tempfile::tempdir().unwrap();
     let mut small = Simulation::from_xml(write_xml(dir.path(), CONNECT)).unwrap();
-    let big = Simulation::from_xml(BallKind::Seed.scene_path()).unwrap();
+    let big =
+        Simulation::new(beerpong::plant::world_model(BallKind::Seed, Default::default()).unwrap()).unwrap();
     let err = small.copy_state_from(&big).unwrap_err();
     assert!(matches!(err, Error::LayoutMismatch { .. }), "{err:?}");
     small.step().expect("still usable");

@@ -71,7 +71,7 @@ fn zero_pose_matches_seed_tables_and_m() {
 
 #[test]
 fn arm_limits_and_masses_follow_the_datasheet() {
-    let model = Model::from_xml(BallKind::Seed.scene_path()).unwrap();
+    let model = beerpong::plant::world_model(BallKind::Seed, Default::default()).unwrap();
     let speed = [180.0f64, 180.0, 180.0, 360.0, 360.0, 360.0].map(f64::to_radians);
     let torque = [56.0, 56.0, 28.0, 12.0, 12.0, 12.0];
     for (i, name) in ARM_JOINTS.iter().enumerate() {
@@ -161,7 +161,8 @@ fn robot_base_sits_at_table_top_level() {
 
 #[test]
 fn model_and_simulation_clone_independently() {
-    let mut a = Simulation::from_xml(BallKind::Seed.scene_path()).unwrap();
+    let mut a =
+        Simulation::new(beerpong::plant::world_model(BallKind::Seed, Default::default()).unwrap()).unwrap();
     a.step_n(10).unwrap();
     let mut b = a.try_clone().unwrap();
     assert_eq!(a.qpos(), b.qpos());

@@ -138,7 +138,12 @@ fn the_draws_fill_their_ranges() {
 fn bad_world_files_are_errors_naming_the_file() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("w.toml");
-    let text = std::fs::read_to_string(beerpong::plant::mjcf_dir().join("realistic.toml")).unwrap();
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("mjcf")
+            .join("realistic.toml"),
+    )
+    .unwrap();
     std::fs::write(
         &path,
         text.replace("cup_jitter_m = 0.005", "cup_jitter_m = \"x\""),

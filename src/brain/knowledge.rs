@@ -12,7 +12,8 @@ use crate::brain::limits::Limits;
 use crate::error::Result;
 use crate::layout::{CupSpec, Layout, Table};
 use crate::plant::equipment::{self, Side};
-use crate::plant::{BallKind, Scene, mjcf_dir};
+use crate::plant::mjcf::MjcfSource;
+use crate::plant::{BallKind, Scene};
 use nalgebra::Vector3;
 
 /// Where the arm waits while the camera looks: upright, out of the
@@ -96,8 +97,8 @@ pub fn load_model(ball: BallKind, table: Table) -> Result<Scene> {
         table,
         ..Layout::default()
     };
-    let (vfs, root) = equipment::scene_tree(&mjcf_dir(), ball, layout, Side::Brain)?;
-    Scene::from_model(crate::mujoco::Model::from_vfs(&vfs, &root)?, ball)
+    let model = equipment::load(&MjcfSource::current(), ball, layout, Side::Brain)?;
+    Scene::from_model(model, ball)
 }
 
 /// Rim centres of the stock rack the robot is told about (0 = apex).

@@ -58,13 +58,23 @@ impl LayoutArg {
 #[error("{0}")]
 pub struct Usage(pub String);
 
+/// `--mjcf-dir`: an existing directory.
+pub fn parse_dir(s: &str) -> Result<PathBuf, String> {
+    let path = PathBuf::from(s);
+    if path.is_dir() {
+        Ok(path)
+    } else {
+        Err(format!("{s} is not a directory"))
+    }
+}
+
 /// `--json`, and printing a report as JSON or text.
 /// `--world nominal|realistic|FILE.toml`: the world's parameters, drawn per
 /// episode from the seed (see `mjcf/realistic.toml`).
 #[derive(Debug, Clone, Args)]
 pub struct WorldArg {
     /// The world: `nominal` (as modelled), `realistic` (drawn per seed from
-    /// mjcf/realistic.toml) or a TOML file of the same shape.
+    /// the scene tree's realistic.toml) or a TOML file of the same shape.
     #[arg(long, default_value = "nominal", value_parser = parse_world)]
     pub world: WorldSpec,
 }

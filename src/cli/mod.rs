@@ -25,6 +25,11 @@ use std::process::ExitCode;
     about = "A UR3 arm with a Jaco hand playing beer pong in MuJoCo"
 )]
 struct Cli {
+    /// Load the scene's MJCF from DIR instead of the copy built into the
+    /// binary (for editing the model; `export-mjcf` writes a tree to start
+    /// from). Also `BEERPONG_MJCF_DIR`; this option wins.
+    #[arg(long, global = true, value_name = "DIR", value_parser = args::parse_dir)]
+    mjcf_dir: Option<std::path::PathBuf>,
     #[command(subcommand)]
     command: Command,
 }
@@ -33,6 +38,9 @@ struct Cli {
 enum Command {
     /// Describe a model: bodies, joints and their limits, actuators, cameras, equalities.
     Info(model::InfoArgs),
+    /// Write the scene's MJCF built into the binary into DIR, so that
+    /// `mujoco-simulate DIR/scene.xml` opens what the binary runs.
+    ExportMjcf(model::ExportMjcfArgs),
     /// A short physics run: one ball dropped into a cup, one rolled along the
     /// table, the arm holding still; prints where everything ended up.
     Simulate(model::SimulateArgs),
@@ -72,7 +80,7 @@ pub fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn"))
         .format_timestamp(None)
         .init();
-    let cli = match Cli::try_parse() {
+    let cli = match parse() {
         Ok(cli) => cli,
         Err(e) => {
             let code = if e.use_stderr() { 2 } else { 0 };
@@ -93,9 +101,24 @@ pub fn main() -> ExitCode {
     }
 }
 
+/// The command line, with `--mjcf-dir` in force for the whole process.
+fn parse() -> Result<Cli, clap::Error> {
+    let cli = Cli::try_parse()?;
+    match &cli.mjcf_dir {
+        // `--world realistic` read its file while parsing, before the
+        // directory was chosen: parse again, reading the chosen one's.
+        Some(dir) => {
+            crate::plant::mjcf::choose_dir(dir.clone());
+            Cli::try_parse()
+        }
+        None => Ok(cli),
+    }
+}
+
 fn run(command: Command) -> anyhow::Result<()> {
     match command {
         Command::Info(a) => model::info(a),
+        Command::ExportMjcf(a) => model::export_mjcf(a),
         Command::Simulate(a) => model::simulate(a),
         Command::DropTest(a) => model::drop_test(a),
         Command::Render(a) => vision::render(a),

@@ -4,7 +4,10 @@ use super::args::{BallArg, JsonArg, parse_seconds};
 use crate::harness::demo;
 use crate::harness::drop_test::{self, DEFAULT_HEIGHT_M, Surface};
 use crate::harness::info::ModelInfo;
+use crate::layout::Layout;
 use crate::mujoco::Model;
+use crate::plant::mjcf::{self, MjcfSource};
+use crate::plant::world_model;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -20,9 +23,37 @@ pub struct InfoArgs {
 }
 
 pub fn info(a: InfoArgs) -> anyhow::Result<()> {
-    let path = a.model.unwrap_or_else(|| a.ball.ball.scene_path());
-    let info = ModelInfo::of(&Model::from_xml(&path)?);
+    let (info, path) = match a.model {
+        Some(path) => (ModelInfo::of(&Model::from_xml(&path)?), path),
+        None => {
+            let model = world_model(a.ball.ball, Layout::default())?;
+            let label = MjcfSource::current().label(a.ball.ball.scene_file());
+            (ModelInfo::of(&model), label)
+        }
+    };
     a.output.print_pretty(&info, || info.to_text(&path))
+}
+
+#[derive(Debug, Args)]
+pub struct ExportMjcfArgs {
+    /// Directory to write the files into (made if missing).
+    dir: PathBuf,
+    /// Replace files there that differ from the built-in ones (an edited
+    /// scene); without it such a file is an error and nothing is written.
+    #[arg(long)]
+    force: bool,
+}
+
+pub fn export_mjcf(a: ExportMjcfArgs) -> anyhow::Result<()> {
+    let written = mjcf::export(&a.dir, a.force)?;
+    println!(
+        "wrote {} files to {} (open {} in mujoco-simulate; --mjcf-dir {} loads them)",
+        written.len(),
+        a.dir.display(),
+        a.dir.join("scene.xml").display(),
+        a.dir.display()
+    );
+    Ok(())
 }
 
 #[derive(Debug, Args)]

@@ -1,13 +1,15 @@
 //! MJCF for the equipment of a [`Layout`]: the table, the rack of cups and
 //! the cameras over the table. These texts are the files in `mjcf/`
 //! (`tests/equipment.rs` keeps them equal; `BEERPONG_WRITE_MJCF=1` there
-//! rewrites them); the scene is assembled from the files, so that a user
-//! who edits one (a moved cup) changes the world.
+//! rewrites them); the scene is assembled from the files (built in, or a
+//! `--mjcf-dir`), so that a user who edits one (a moved cup) changes the
+//! world.
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::layout::{CupSpec, Layout, Rack, Table};
 use crate::mujoco::Vfs;
 use crate::plant::BallKind;
+use crate::plant::mjcf::MjcfSource;
 use std::fmt::Write;
 
 /// Segments of a cup's wall.
@@ -367,41 +369,18 @@ pub fn root_xml(ball: BallKind, layout: Layout, side: Side) -> String {
     )
 }
 
-/// The scene tree of `dir` (every `.xml` file in it) in a virtual file
-/// system, with the root for `ball`, `layout` and `side` added if `dir`
-/// has no file of that name. Returns the VFS and the root's name.
-pub fn scene_tree(
-    dir: &std::path::Path,
-    ball: BallKind,
-    layout: Layout,
-    side: Side,
-) -> Result<(Vfs, String)> {
-    let mut vfs = Vfs::new()?;
-    let entries = std::fs::read_dir(dir).map_err(|source| Error::Io {
-        path: dir.to_path_buf(),
-        source,
-    })?;
-    let mut names = Vec::new();
-    for entry in entries {
-        let path = entry
-            .map_err(|source| Error::Io {
-                path: dir.to_path_buf(),
-                source,
-            })?
-            .path();
-        if path.extension().is_some_and(|e| e == "xml") {
-            names.push(path);
-        }
-    }
-    names.sort();
-    for path in &names {
-        let text = std::fs::read(path).map_err(|source| Error::Io {
-            path: path.clone(),
-            source,
-        })?;
-        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default();
-        vfs.add(name, &text)?;
-    }
+/// The model of the root for `ball`, `layout` and `side` in the scene tree
+/// of `source` (see [`scene_tree`]).
+pub fn load(source: &MjcfSource, ball: BallKind, layout: Layout, side: Side) -> Result<crate::mujoco::Model> {
+    let (vfs, root) = scene_tree(source, ball, layout, side)?;
+    source.load(&vfs, &root)
+}
+
+/// The scene tree of `source` in a virtual file system, with the root for
+/// `ball`, `layout` and `side` added if the tree has no file of that name.
+/// Returns the VFS and the root's name.
+pub fn scene_tree(source: &MjcfSource, ball: BallKind, layout: Layout, side: Side) -> Result<(Vfs, String)> {
+    let mut vfs = source.xml_tree()?;
     let root = root_file(ball, layout, side);
     if !vfs.names().contains(&root) {
         vfs.add(&root, root_xml(ball, layout, side).as_bytes())?;

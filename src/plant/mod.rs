@@ -3,17 +3,11 @@
 
 pub mod equipment;
 pub mod gripper;
+pub mod mjcf;
 
 use crate::error::{Error, Result};
 use crate::mujoco::{ActuatorId, BodyId, CameraId, EqualityId, GeomId, JointId, Model, Simulation, SiteId};
-use std::path::{Path, PathBuf};
-
-/// Directory holding the MJCF files (the crate's `mjcf/`).
-pub fn mjcf_dir() -> PathBuf {
-    std::env::var_os("BEERPONG_MJCF_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("mjcf"))
-}
+use std::path::Path;
 
 /// Which ball the scene uses.
 #[derive(
@@ -29,12 +23,13 @@ pub enum BallKind {
 }
 
 impl BallKind {
-    /// The top-level scene file for this ball.
-    pub fn scene_path(self) -> PathBuf {
-        mjcf_dir().join(match self {
+    /// The name of the top-level scene file for this ball (in the scene
+    /// tree, [`mjcf::MjcfSource`]).
+    pub fn scene_file(self) -> &'static str {
+        match self {
             BallKind::Seed => "scene.xml",
             BallKind::Pingpong => "scene_pingpong.xml",
-        })
+        }
     }
 
     /// Nominal radius in metres (known to the robot: it is part of the task).
@@ -168,6 +163,13 @@ pub struct Scene {
     pub layout: crate::layout::Layout,
 }
 
+/// The world's model for a ball and a layout, assembled from the scene tree
+/// in use ([`mjcf::MjcfSource::current`]).
+pub fn world_model(ball_kind: BallKind, layout: crate::layout::Layout) -> Result<Model> {
+    let source = mjcf::MjcfSource::current();
+    equipment::load(&source, ball_kind, layout, equipment::Side::World)
+}
+
 /// Collision masks of a free ball and of a held one (see `mjcf/common.xml`).
 const BALL_FREE_MASK: (i32, i32) = (1, 3);
 const BALL_HELD_MASK: (i32, i32) = (1, 1);
@@ -175,15 +177,13 @@ const BALL_HELD_MASK: (i32, i32) = (1, 1);
 impl Scene {
     /// Loads the stock scene for a ball.
     pub fn load(ball_kind: BallKind) -> Result<Scene> {
-        Scene::from_path(ball_kind.scene_path(), ball_kind)
+        Scene::load_layout(ball_kind, crate::layout::Layout::default())
     }
 
     /// Loads the world's scene for a ball and a layout, assembled from the
-    /// files of the MJCF directory.
+    /// scene tree in use ([`mjcf::MjcfSource::current`]).
     pub fn load_layout(ball_kind: BallKind, layout: crate::layout::Layout) -> Result<Scene> {
-        let side = equipment::Side::World;
-        let (vfs, root) = equipment::scene_tree(&mjcf_dir(), ball_kind, layout, side)?;
-        let mut scene = Scene::from_model(crate::mujoco::Model::from_vfs(&vfs, &root)?, ball_kind)?;
+        let mut scene = Scene::from_model(world_model(ball_kind, layout)?, ball_kind)?;
         scene.layout = layout;
         Ok(scene)
     }

@@ -8,7 +8,8 @@
 
 use crate::error::{Error, Result};
 use crate::mujoco::{ActuatorId, BodyId, CameraId, GeomId, Model, SiteId};
-use crate::plant::{BallKind, Scene, SceneIds, mjcf_dir};
+use crate::plant::mjcf::MjcfSource;
+use crate::plant::{BallKind, Scene, SceneIds};
 use crate::world::sensor_noise::EncoderNoise;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
@@ -146,11 +147,17 @@ impl Source {
 }
 
 impl WorldSpec {
-    /// `nominal`, `realistic` (the shipped file) or a TOML file's path.
+    /// `nominal`, `realistic` (the scene tree's `realistic.toml`) or a
+    /// TOML file's path.
     pub fn parse(s: &str) -> Result<WorldSpec> {
         match s {
             "nominal" => Ok(WorldSpec::Nominal),
-            "realistic" => WorldConfig::from_file(&mjcf_dir().join("realistic.toml")).map(Self::drawn),
+            "realistic" => {
+                let (source, name) = (MjcfSource::current(), "realistic.toml");
+                let bytes = source.read(name)?;
+                let text = String::from_utf8_lossy(&bytes);
+                WorldConfig::from_text(&text, &source.label(name)).map(Self::drawn)
+            }
             path => WorldConfig::from_file(Path::new(path)).map(Self::drawn),
         }
     }
@@ -167,7 +174,12 @@ impl WorldConfig {
             path: path.to_path_buf(),
             source,
         })?;
-        let config: WorldConfig = toml::from_str(&text).map_err(|e| Error::Parse {
+        WorldConfig::from_text(&text, path)
+    }
+
+    /// Parses and checks a world file's text; `path` names it in errors.
+    pub fn from_text(text: &str, path: &Path) -> Result<WorldConfig> {
+        let config: WorldConfig = toml::from_str(text).map_err(|e| Error::Parse {
             path: path.to_path_buf(),
             line: e.span().map_or(0, |s| text[..s.start].lines().count().max(1)),
             message: e.message().to_owned(),

@@ -3,8 +3,12 @@
 // Each test crate includes this module and uses only some of it.
 #![allow(dead_code)]
 
-use beerpong::plant::mjcf_dir;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// The source tree's `mjcf/` (what the binary carries built in).
+pub fn source_mjcf() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("mjcf")
+}
 
 /// ffprobe's JSON for the first video stream of a file, with its frames
 /// counted (`entries`: the `-show_entries stream=` list).
@@ -34,7 +38,7 @@ pub fn probe_video(path: &Path, entries: &str) -> serde_json::Value {
 /// Writes a copy of the stock MJCF directory into `dir` with one file
 /// edited: a world changed in its files only, the brain's files untouched.
 pub fn world_with(dir: &Path, file: &str, edit: impl Fn(&str) -> String) {
-    for entry in std::fs::read_dir(mjcf_dir()).unwrap() {
+    for entry in std::fs::read_dir(source_mjcf()).unwrap() {
         let path = entry.unwrap().path();
         let name = path.file_name().unwrap().to_str().unwrap().to_owned();
         let text = std::fs::read_to_string(&path).unwrap();
