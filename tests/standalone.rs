@@ -88,10 +88,25 @@ fn the_built_in_tree_loads_to_the_models_of_the_files_on_disk() {
     }
 }
 
+/// `unshare` arguments under which the source tree can be hidden under an
+/// empty tmpfs (root, or unprivileged user namespaces), if any.
+fn hiding(source: &Path) -> Option<&'static [&'static str]> {
+    let probe = r#"mount -t tmpfs none "$1" && test ! -e "$1/mjcf""#;
+    [&["--mount"][..], &["--map-root-user", "--mount"]]
+        .into_iter()
+        .find(|args| {
+            Command::new("unshare")
+                .args(*args)
+                .args(["sh", "-c", probe, "sh"])
+                .arg(source)
+                .output()
+                .is_ok_and(|out| out.status.success())
+        })
+}
+
 /// Runs `beerpong args` from a copy of the binary in an empty folder,
-/// with `CARGO_MANIFEST_DIR` pointing nowhere and, where a mount namespace
-/// can be had (root, or unprivileged user namespaces), the source tree
-/// hidden under an empty tmpfs. Returns the output and whether the tree was
+/// with `CARGO_MANIFEST_DIR` pointing nowhere and, where [`hiding`] finds a
+/// way, the source tree hidden. Returns the output and whether the tree was
 /// hidden.
 fn run_copied(args: &[&str]) -> (Output, bool) {
     let work = tempfile::tempdir().unwrap();
@@ -100,35 +115,27 @@ fn run_copied(args: &[&str]) -> (Output, bool) {
     let empty = work.path().join("empty");
     std::fs::create_dir(&empty).unwrap();
     let source = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let hidden = |unshare_args: &[&str]| {
-        // The check inside proves the tree is gone for the binary too.
-        let script = r#"mount -t tmpfs none "$1" && test ! -e "$1/mjcf" && shift && exec "$@""#;
-        Command::new("unshare")
-            .args(unshare_args)
-            .args(["sh", "-c", script, "sh"])
-            .arg(source)
-            .arg(&bin)
-            .args(args)
-            .current_dir(&empty)
-            .env("CARGO_MANIFEST_DIR", "/nonexistent")
-            .env_remove(mjcf::DIR_VAR)
-            .output()
-    };
-    for unshare_args in [&["--mount"][..], &["--map-root-user", "--mount"]] {
-        if let Ok(out) = hidden(unshare_args)
-            && out.status.success()
-        {
-            return (out, true);
+    let hide = hiding(source);
+    let mut cmd = match hide {
+        Some(unshare_args) => {
+            let script = r#"mount -t tmpfs none "$1" && shift && exec "$@""#;
+            let mut cmd = Command::new("unshare");
+            cmd.args(unshare_args)
+                .args(["sh", "-c", script, "sh"])
+                .arg(source)
+                .arg(&bin);
+            cmd
         }
-    }
-    let out = Command::new(&bin)
+        None => Command::new(&bin),
+    };
+    let out = cmd
         .args(args)
         .current_dir(&empty)
         .env("CARGO_MANIFEST_DIR", "/nonexistent")
         .env_remove(mjcf::DIR_VAR)
         .output()
         .unwrap();
-    (out, false)
+    (out, hide.is_some())
 }
 
 #[test]
