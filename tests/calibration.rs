@@ -187,3 +187,51 @@ fn the_calibration_tour_leaves_the_balls_where_they_lie() {
         }
     }
 }
+
+/// Largest error (m) on the plane z = `z` of points seen through `camera`
+/// against where they are, over the region `x`, `y` (m): each point as
+/// the true camera images it, back-projected with `camera`.
+fn plane_error(camera: &PinholeCamera, truth: &PinholeCamera, x: (f64, f64), y: (f64, f64), z: f64) -> f64 {
+    let mut worst: f64 = 0.0;
+    for i in 0..=8 {
+        for j in 0..=8 {
+            let p = Vector3::new(
+                x.0 + (x.1 - x.0) * i as f64 / 8.0,
+                y.0 + (y.1 - y.0) * j as f64 / 8.0,
+                z,
+            );
+            let uv = truth.project(&p).expect("in front of the camera");
+            let seen = camera.back_project(uv, z).expect("meets the plane");
+            worst = worst.max((seen - p).norm());
+        }
+    }
+    worst
+}
+
+#[test]
+fn the_calibration_holds_at_the_far_end_of_the_regulation_table() {
+    // The marker is shown within the arm's reach, at the near end; the
+    // cups stand 2.0-2.3 m away, 1 m beyond the camera's axis.
+    use beerpong::layout::{Layout, Rack, Table};
+    let layout = Layout::new(Table::Regulation, Rack::Ten);
+    let mut world = world(Scene::load_layout(BallKind::Seed, layout).unwrap());
+    let cal = calibrate(&mut world, 3);
+    let truth = true_camera(world.truth(), &cal.camera);
+    let (dp, da) = report("regulation", &cal, &truth);
+    let scene = world.truth();
+    let table_z = evaluation::table_top_z(scene);
+    let rim_z = table_z + 0.117;
+    let near = plane_error(&cal.camera, &truth, (0.15, 0.4), (-0.25, 0.25), table_z);
+    let far = plane_error(&cal.camera, &truth, (1.95, 2.35), (-0.25, 0.25), rim_z);
+    eprintln!(
+        "regulation: position {:.2} mm, rotation {:.4} deg; plane error near {:.2} mm, at the rack's rims {:.2} mm",
+        dp * 1e3,
+        da,
+        near * 1e3,
+        far * 1e3
+    );
+    // Measured: 7 poses, rms 0.058 px, position 1.2 mm, rotation 0.028
+    // deg; 0.22 mm near, 0.75 mm at the rims 2 m away.
+    assert!(near < 1e-3, "{near}");
+    assert!(far < 2e-3, "{far}");
+}

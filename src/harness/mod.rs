@@ -29,7 +29,8 @@ use crate::world::World;
 /// alone (arm from home, hand empty).
 pub fn run_calibration(world: &mut World, seed: u64, cfg: &CalibrationConfig) -> Result<Calibration> {
     world.set_up(seed)?;
-    let knowledge = Knowledge::load(world.ball_kind())?;
+    // The robot is told which table and rack it stands at.
+    let knowledge = Knowledge::for_layout(world.ball_kind(), world.truth().layout)?;
     let mut runner = Runner::new(world, knowledge.limits);
     runner.wait(0.1)?;
     calibrate(&mut runner, &knowledge, cfg)
