@@ -5,7 +5,7 @@ use beerpong::brain::control::Trajectory;
 use beerpong::brain::limits::Limits;
 use beerpong::brain::pick::{self, PickConfig};
 use beerpong::brain::throw::Planner;
-use beerpong::error::{Error, Unreachable};
+use beerpong::error::Error;
 use beerpong::harness::pick::{PickReport, run_pick};
 use beerpong::plant::{BallKind, Scene};
 use beerpong::world::World;
@@ -226,9 +226,10 @@ fn the_pick_plan_respects_the_limits_on_every_seed() {
 #[test]
 fn a_ball_out_of_reach_or_not_found_ends_the_pick_with_an_error() {
     let cfg = PickConfig::default();
+    // The only ball seen lies beyond the arm's reach: it is passed over.
     let err = pick::plan_pick(&[Vector3::new(1.2, 0.0, 0.025)], &cfg).unwrap_err();
     assert!(
-        matches!(err, Error::Unreachable { reason: Unreachable::TooFar { by, .. }, .. } if by > 0.5),
+        matches!(err, Error::NoBallInReach { seen: 1, nearest_m } if (nearest_m - 1.2).abs() < 1e-9),
         "{err:?}"
     );
     let err = pick::plan_pick(&[], &cfg).unwrap_err();
