@@ -273,6 +273,52 @@ pub enum Error {
     #[error("cannot draw the caption on a video frame: {reason}")]
     Caption { reason: String },
 
+    /// `--shard auto` outside a Slurm array task or a Kubernetes Indexed Job.
+    #[error(
+        "--shard auto: no Slurm array task or Kubernetes Indexed Job here: none of {} is set",
+        looked_for.join(", ")
+    )]
+    NoShardEnv { looked_for: Vec<&'static str> },
+
+    /// A scheduler's variable that `--shard auto` needs, missing or not
+    /// making a shard.
+    #[error(
+        "--shard auto: {variable} {}: need {expected}",
+        value.as_ref().map_or("is not set".to_owned(), |v| format!("= {v}"))
+    )]
+    ShardEnv {
+        variable: &'static str,
+        value: Option<String>,
+        expected: String,
+    },
+
+    /// `--shards N` and the scheduler's count of tasks disagree.
+    #[error(
+        "--shards {given}, but the scheduler counts {scheduler} tasks (the Slurm array's size, or BEERPONG_SHARDS)"
+    )]
+    ShardCount { given: usize, scheduler: usize },
+
+    /// `--resume` on a file whose line `index` is not of this sweep (another
+    /// seed base, or another shard's episode).
+    #[error("cannot resume {}: line {line} (index {index}) {reason}", path.display())]
+    ResumeMismatch {
+        path: PathBuf,
+        line: usize,
+        index: usize,
+        reason: String,
+    },
+
+    /// Merged sweep lines with indices missing or given more than once.
+    /// (`missing` and `duplicated` list the first of their counts.)
+    #[error("{}", incomplete_text(*expected, (*missing_count, missing), (*duplicated_count, duplicated)))]
+    IncompleteSweep {
+        expected: usize,
+        missing_count: usize,
+        missing: Vec<usize>,
+        duplicated_count: usize,
+        duplicated: Vec<usize>,
+    },
+
     /// An I/O error with the path it concerns.
     #[error("{}: {source}", path.display())]
     Io {
@@ -284,6 +330,32 @@ pub enum Error {
     /// A worker thread of a sweep panicked.
     #[error("a sweep worker panicked")]
     WorkerPanicked,
+}
+
+/// What [`Error::IncompleteSweep`] says: the first indices of each kind.
+fn incomplete_text(expected: usize, missing: (usize, &[usize]), duplicated: (usize, &[usize])) -> String {
+    let list = |(count, v): (usize, &[usize])| {
+        let head: Vec<String> = v.iter().take(10).map(|k| k.to_string()).collect();
+        let more = count.saturating_sub(head.len());
+        head.join(", ")
+            + &if more > 0 {
+                format!(" and {more} more")
+            } else {
+                String::new()
+            }
+    };
+    let mut parts = Vec::new();
+    if missing.0 > 0 {
+        parts.push(format!("{} of {expected} missing ({})", missing.0, list(missing)));
+    }
+    if duplicated.0 > 0 {
+        parts.push(format!(
+            "{} given more than once ({})",
+            duplicated.0,
+            list(duplicated)
+        ));
+    }
+    format!("the sweep is incomplete: indices {}", parts.join("; "))
 }
 
 /// Shorthand used throughout the crate.

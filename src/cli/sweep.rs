@@ -5,7 +5,10 @@ use super::args::{
 };
 use crate::brain::throw::Planner;
 use crate::harness::game_sweep::{self, GameLine, GameSummary};
-use crate::harness::sweep::{self, EpisodeLine, EpisodeWriter, Shard, Summary};
+use crate::harness::jsonl::{Coverage, LineWriter, first_of_each};
+use crate::harness::resume::{self, differs};
+use crate::harness::shard::{self, ShardArg};
+use crate::harness::sweep::{self, EpisodeLine, Summary};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -39,17 +42,31 @@ pub struct SweepArgs {
     world: WorldArg,
     #[arg(long, value_enum, default_value_t = Planner::Model)]
     planner: Planner,
-    /// Run only the I-th of N disjoint slices (1-based), e.g. 2/8.
-    #[arg(long)]
-    shard: Option<Shard>,
-    /// JSON lines, one per episode.
+    /// Run only the I-th of N disjoint slices (1-based), e.g. 2/8; `auto`:
+    /// this Slurm array task's or Kubernetes Indexed Job pod's slice.
+    #[arg(long, value_name = "I/N|auto")]
+    shard: Option<ShardArg>,
+    /// With --shard auto in a Kubernetes Indexed Job: the number of shards,
+    /// its completions [else from BEERPONG_SHARDS]; in a Slurm array it
+    /// must equal the array's size.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    shards: Option<u64>,
+    /// JSON lines, one per episode (game).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Keep the lines already in --out and run only the episodes (games)
+    /// of this shard that are not there: re-running a killed task finishes
+    /// it.
+    #[arg(long, requires = "out")]
+    resume: bool,
     #[command(flatten)]
     output: JsonArg,
 }
 
 pub fn sweep(a: SweepArgs) -> anyhow::Result<()> {
+    if a.shards.is_some() && a.shard != Some(ShardArg::Auto) {
+        return Err(Usage("--shards counts the shards of --shard auto: it needs --shard auto".into()).into());
+    }
     if let Some(games) = a.games {
         check_reracks(&a.rerack, a.layout.get())?;
         check_outputs(&[a.out.as_deref()], &[])?;
@@ -63,25 +80,80 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<()> {
     }
     check_outputs(&[a.out.as_deref()], &[])?;
     let episodes = a.episodes.unwrap_or(0) as usize;
-    let indices = a
-        .shard
-        .map_or_else(|| (0..episodes).collect(), |s| s.indices(episodes));
-    let file = a.out.as_deref().map(EpisodeWriter::create).transpose()?;
-    let bar = indicatif::ProgressBar::new(indices.len() as u64);
+    let indices = this_shard(&a, episodes)?;
+    let (base, layout) = (a.base.seed_base, a.layout.get());
+    let check = |l: &EpisodeLine| {
+        let (seed, target) = sweep::episode_seed(base, l.index, layout.cup_count());
+        differs("seed", l.seed, seed)
+            .or_else(|| differs("target cup", l.target, target))
+            .or_else(|| differs("ball", l.ball, a.ball.ball))
+            .or_else(|| differs("planner", l.planner, a.planner))
+            .or_else(|| differs("table", l.table.unwrap_or(layout.table), layout.table))
+            .or_else(|| differs("rack", l.rack.unwrap_or(layout.rack), layout.rack))
+            .or_else(|| differs("sweep size", l.sweep_size.unwrap_or(episodes), episodes))
+    };
+    let (file, done) = open_out(&a, sweep::EPISODE, &indices, |l: &EpisodeLine| l.index, check)?;
+    let todo = resume::todo(&indices, &done, |l| l.index);
+    let bar = indicatif::ProgressBar::new(todo.len() as u64);
     let on_done = |line: &EpisodeLine| {
         if let Some(f) = &file {
-            f.write(line);
+            f.write_json(&EpisodeLine {
+                sweep_size: Some(episodes),
+                ..line.clone()
+            });
         }
         bar.inc(1);
     };
-    let (base, jobs) = (a.base.seed_base, a.jobs as usize);
-    let lines = sweep::run(&setup(&a), base, &indices, jobs, &on_done)?;
+    let mut lines = sweep::run(&setup(&a), base, &todo, a.jobs as usize, &on_done)?;
     bar.finish_and_clear();
     if let Some(f) = file {
         f.finish()?;
     }
+    lines.extend(done);
+    lines.sort_by_key(|l| l.index);
     let summary = Summary::of(&lines);
     a.output.print(&summary, || summary.to_text())
+}
+
+/// The indices of `0..n` this task runs: all, the `--shard I/N` given, or
+/// with `--shard auto` the scheduler's (said on stderr, for the task's log).
+fn this_shard(a: &SweepArgs, n: usize) -> anyhow::Result<Vec<usize>> {
+    let shard = match a.shard {
+        None => return Ok((0..n).collect()),
+        Some(ShardArg::Fixed(s)) => s,
+        Some(ShardArg::Auto) => {
+            let shards = a.shards.map(|k| k as usize);
+            let (s, source) = shard::from_env(|k| std::env::var(k).ok(), shards)?;
+            eprintln!("shard {s} (from {source})");
+            s
+        }
+    };
+    Ok(shard.indices(n))
+}
+
+/// The `--out` file to append to, and with `--resume` the lines of
+/// `indices` it already holds (checked by `check` to be of this sweep).
+fn open_out<L: serde::de::DeserializeOwned>(
+    a: &SweepArgs,
+    what: &str,
+    indices: &[usize],
+    index_of: impl Fn(&L) -> usize,
+    check: impl Fn(&L) -> Option<String>,
+) -> anyhow::Result<(Option<LineWriter>, Vec<L>)> {
+    let Some(path) = a.out.as_deref() else {
+        return Ok((None, Vec::new()));
+    };
+    if !a.resume {
+        return Ok((Some(LineWriter::create(path)?), Vec::new()));
+    }
+    let done = resume::done(path, what, indices, index_of, check)?;
+    eprintln!(
+        "resuming {}: {} of {} done",
+        path.display(),
+        done.len(),
+        indices.len()
+    );
+    Ok((Some(LineWriter::append(path)?), done))
 }
 
 fn setup(a: &SweepArgs) -> sweep::Setup {
@@ -96,25 +168,35 @@ fn setup(a: &SweepArgs) -> sweep::Setup {
 /// `sweep --games N`: the games' lines, then their summary.
 fn sweep_games(a: &SweepArgs, games: usize) -> anyhow::Result<()> {
     let reracks = check_reracks(&a.rerack, a.layout.get())?;
-    let indices = a.shard.map_or_else(|| (0..games).collect(), |s| s.indices(games));
-    let file = a.out.as_deref().map(EpisodeWriter::create).transpose()?;
-    let bar = indicatif::ProgressBar::new(indices.len() as u64);
+    let indices = this_shard(a, games)?;
+    let base = a.base.seed_base;
+    let check = |l: &GameLine| {
+        let report = l.report.as_ref();
+        differs("seed", l.seed, game_sweep::game_seed(base, l.index))
+            .or_else(|| differs("ball", report.map_or(a.ball.ball, |r| r.ball), a.ball.ball))
+            .or_else(|| differs("planner", report.map_or(a.planner, |r| r.planner), a.planner))
+            .or_else(|| differs("sweep size", l.sweep_size.unwrap_or(games), games))
+    };
+    let (file, done) = open_out(a, game_sweep::GAME, &indices, |l: &GameLine| l.index, check)?;
+    let todo = resume::todo(&indices, &done, |l| l.index);
+    let bar = indicatif::ProgressBar::new(todo.len() as u64);
     let on_done = |line: &GameLine| {
         if let Some(f) = &file {
-            f.write_json(line);
+            f.write_json(&GameLine {
+                sweep_size: Some(games),
+                ..line.clone()
+            });
         }
         bar.inc(1);
     };
-    let (base, jobs, max) = (
-        a.base.seed_base,
-        a.jobs as usize,
-        a.max_throws.unwrap_or(30) as usize,
-    );
-    let lines = game_sweep::run(&setup(a), base, &indices, jobs, max, &reracks, &on_done)?;
+    let (jobs, max) = (a.jobs as usize, a.max_throws.unwrap_or(30) as usize);
+    let mut lines = game_sweep::run(&setup(a), base, &todo, jobs, max, &reracks, &on_done)?;
     bar.finish_and_clear();
     if let Some(f) = file {
         f.finish()?;
     }
+    lines.extend(done);
+    lines.sort_by_key(|l| l.index);
     let summary = GameSummary::of(&lines);
     a.output.print(&summary, || summary.to_text())
 }
@@ -127,6 +209,8 @@ pub struct SummarizeArgs {
     output: JsonArg,
 }
 
+/// `summarize`: the merged lines' summary, with which indices of the sweep
+/// are missing or come twice (an error after the summary, counted once).
 pub fn summarize(a: SummarizeArgs) -> anyhow::Result<()> {
     let first = std::fs::read_to_string(&a.files[0]).unwrap_or_default();
     if first
@@ -138,13 +222,54 @@ pub fn summarize(a: SummarizeArgs) -> anyhow::Result<()> {
         for f in &a.files {
             lines.extend(game_sweep::read_game_lines(f)?);
         }
-        let summary = GameSummary::of(&lines);
-        return a.output.print(&summary, || summary.to_text());
+        let coverage = coverage(&lines, |l| (l.index, l.sweep_size));
+        let lines = first_of_each(lines, |l| l.index);
+        return print_merged(&a, &GameSummary::of(&lines), |s| s.to_text(), coverage, "games");
     }
     let mut lines = Vec::new();
     for f in &a.files {
         lines.extend(sweep::read_episode_lines(f)?);
     }
-    let summary = Summary::of(&lines);
-    a.output.print(&summary, || summary.to_text())
+    let coverage = coverage(&lines, |l| (l.index, l.sweep_size));
+    let lines = first_of_each(lines, |l| l.index);
+    print_merged(&a, &Summary::of(&lines), |s| s.to_text(), coverage, "episodes")
+}
+
+/// Which indices of the sweep the lines hold (its size as the lines say).
+fn coverage<L>(lines: &[L], key: impl Fn(&L) -> (usize, Option<usize>)) -> Coverage {
+    let keys: Vec<_> = lines.iter().map(key).collect();
+    let indices: Vec<usize> = keys.iter().map(|k| k.0).collect();
+    Coverage::of(&indices, keys.iter().filter_map(|k| k.1).max())
+}
+
+/// A summary of merged lines and their coverage, as JSON or text.
+#[derive(serde::Serialize)]
+struct Merged<'a, S> {
+    #[serde(flatten)]
+    summary: &'a S,
+    coverage: &'a Coverage,
+}
+
+fn print_merged<S: serde::Serialize>(
+    a: &SummarizeArgs,
+    summary: &S,
+    text: impl FnOnce(&S) -> String,
+    coverage: Coverage,
+    what: &str,
+) -> anyhow::Result<()> {
+    let merged = Merged {
+        summary,
+        coverage: &coverage,
+    };
+    a.output.print(&merged, || {
+        let mut s = text(summary);
+        if coverage.check().is_ok() {
+            s.push_str(&format!(
+                "all {} {what} of the sweep, each once\n",
+                coverage.expected
+            ));
+        }
+        s
+    })?;
+    Ok(coverage.check()?)
 }

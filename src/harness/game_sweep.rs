@@ -22,6 +22,9 @@ pub struct GameLine {
     /// The seed (also in the report; here for games that failed).
     #[serde(rename = "game_seed")]
     pub seed: u64,
+    /// The games of the whole sweep (all shards), as in an episode line.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep_size: Option<usize>,
 }
 
 /// Runs games `indices` of `setup` (at most `max_throws` throws each, the
@@ -41,7 +44,7 @@ pub fn run(
         Ok((world, brain))
     };
     let work = |(world, brain): &mut (World, Box<dyn crate::brain::Brain + Send>), index: usize| {
-        let (seed, _) = episode_seed(seed_base, index, 1);
+        let seed = game_seed(seed_base, index);
         let played = game::game(
             world,
             brain.as_mut(),
@@ -56,9 +59,15 @@ pub fn run(
             seed,
             error: played.as_ref().err().map(|e| e.to_string()),
             report: played.ok(),
+            sweep_size: None,
         }
     };
     on_threads(indices, jobs, make, work, on_done, |l| l.index)
+}
+
+/// The seed of game `index` of a sweep from `seed_base`.
+pub fn game_seed(seed_base: u64, index: usize) -> u64 {
+    episode_seed(seed_base, index, 1).0
 }
 
 /// Whether a JSON line is a game's (it has a throw log or names a game seed).
@@ -66,10 +75,14 @@ pub fn is_game_line(text: &str) -> bool {
     serde_json::from_str::<serde_json::Value>(text).is_ok_and(|v| v.get("game_seed").is_some())
 }
 
-/// Reads a game sweep's JSON lines, skipping blank lines.
+/// Reads a game sweep's JSON lines, skipping blank lines (and a cut last
+/// line, with a warning).
 pub fn read_game_lines(path: &Path) -> Result<Vec<GameLine>> {
-    crate::harness::sweep::read_json_lines(path, "a game")
+    crate::harness::jsonl::read_json_lines(path, GAME)
 }
+
+/// What a game line is, in errors.
+pub const GAME: &str = "a game";
 
 /// Hits of the throws with one index (1 = each game's first throw).
 #[derive(Debug, Clone, Serialize)]
@@ -237,6 +250,7 @@ mod tests {
                 sim_time_s: 1.0,
                 wall_time_s: 1.0,
             }),
+            sweep_size: None,
         }
     }
 
@@ -251,6 +265,7 @@ mod tests {
                 seed: 3,
                 error: Some("no ball".into()),
                 report: None,
+                sweep_size: None,
             },
         ];
         let s = GameSummary::of(&lines);

@@ -3,13 +3,15 @@
 
 use crate::brain::throw::Planner;
 use crate::error::{Error, Result};
+pub use crate::harness::jsonl::read_json_lines;
 use crate::harness::play::{self, PlayReport};
+pub use crate::harness::shard::Shard;
 use crate::layout::{Layout, Rack, Table};
 use crate::plant::{BallKind, SEED_RACK_CUPS};
 use crate::world::World;
 use crate::world::uncertainty::{WorldDraw, WorldSpec};
 use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -40,6 +42,10 @@ pub struct EpisodeLine {
     /// The world's parameters drawn for the episode (absent when nominal).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub world: Option<WorldDraw>,
+    /// The episodes of the whole sweep (all shards), so that `summarize`
+    /// can tell which are missing (absent in lines from before it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep_size: Option<usize>,
 }
 
 impl EpisodeLine {
@@ -60,6 +66,7 @@ impl EpisodeLine {
             step_share: Some(r.step_share),
             error: None,
             world: r.world.clone(),
+            sweep_size: None,
         }
     }
 }
@@ -74,142 +81,20 @@ pub fn episode_seed(seed_base: u64, index: usize, cups: usize) -> (u64, usize) {
     (z ^ (z >> 31), index % cups.max(1))
 }
 
-/// The I-th (1-based) of N disjoint slices of a sweep, for batch schedulers;
-/// written and parsed as `I/N`, e.g. `2/8`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Shard {
-    index: usize,
-    count: usize,
-}
-
-impl Shard {
-    /// Shard `index` (1-based) of `count`; needs 1 <= index <= count.
-    pub fn new(index: usize, count: usize) -> Result<Shard> {
-        if count == 0 || index == 0 || index > count {
-            return Err(Error::InvalidArgument {
-                name: "shard",
-                value: format!("{index}/{count}"),
-                expected: "I/N with 1 <= I <= N",
-            });
-        }
-        Ok(Shard { index, count })
-    }
-
-    /// This shard's episodes of `0..episodes`.
-    pub fn indices(self, episodes: usize) -> Vec<usize> {
-        (0..episodes)
-            .filter(|k| k % self.count == self.index - 1)
-            .collect()
-    }
-}
-
-fn bad_shard(s: &str) -> Error {
-    Error::InvalidArgument {
-        name: "shard",
-        value: s.to_owned(),
-        expected: "I/N, two whole numbers with 1 <= I <= N",
-    }
-}
-
-impl std::str::FromStr for Shard {
-    type Err = Error;
-
-    fn from_str(s: &str) -> Result<Shard> {
-        let (i, n) = s.split_once('/').ok_or_else(|| bad_shard(s))?;
-        let i = i.parse().map_err(|_| bad_shard(s))?;
-        let n = n.parse().map_err(|_| bad_shard(s))?;
-        Shard::new(i, n)
-    }
-}
-
-impl std::fmt::Display for Shard {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}/{}", self.index, self.count)
-    }
-}
-
 /// The I-th (1-based) of N disjoint slices of `0..episodes`.
 pub fn shard_indices(episodes: usize, (i, n): (usize, usize)) -> Result<Vec<usize>> {
     Ok(Shard::new(i, n)?.indices(episodes))
 }
 
-/// The JSON-lines file of a sweep (`sweep --out`): one [`EpisodeLine`] a
-/// line, appended by the workers as episodes finish.
-pub struct EpisodeWriter {
-    path: PathBuf,
-    /// The file, and the first error writing it.
-    file: Mutex<(std::fs::File, Option<std::io::Error>)>,
-}
-
-impl EpisodeWriter {
-    /// Creates (or truncates) the file.
-    pub fn create(path: &Path) -> Result<EpisodeWriter> {
-        let file = std::fs::File::create(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Ok(EpisodeWriter {
-            path: path.to_path_buf(),
-            file: Mutex::new((file, None)),
-        })
-    }
-
-    /// Appends a line; an error is kept for [`EpisodeWriter::finish`].
-    pub fn write(&self, line: &EpisodeLine) {
-        self.write_json(line)
-    }
-
-    /// Appends any line (a game's, say) as JSON.
-    pub fn write_json(&self, line: &impl Serialize) {
-        use std::io::Write;
-        let mut guard = self.file.lock().unwrap_or_else(|p| p.into_inner());
-        let (file, error) = &mut *guard;
-        if error.is_none() {
-            let written = serde_json::to_string(line)
-                .map_err(std::io::Error::from)
-                .and_then(|text| writeln!(file, "{text}"));
-            *error = written.err();
-        }
-    }
-
-    /// The first error writing the file, if any.
-    pub fn finish(self) -> Result<()> {
-        let (_, error) = self.file.into_inner().unwrap_or_else(|p| p.into_inner());
-        error.map_or(Ok(()), |source| {
-            Err(Error::Io {
-                path: self.path,
-                source,
-            })
-        })
-    }
-}
-
 /// Reads a sweep's JSON lines (`sweep --out`), skipping blank lines; a line
-/// that is not an episode is an error naming the file and the line.
+/// that is not an episode is an error naming the file and the line (a cut
+/// last line, from a killed task, is skipped with a warning).
 pub fn read_episode_lines(path: &Path) -> Result<Vec<EpisodeLine>> {
-    read_json_lines(path, "an episode")
+    read_json_lines(path, EPISODE)
 }
 
-/// Reads a file of JSON lines of `T`, skipping blank lines; a line that is
-/// not one is an error naming the file, the line and `what` it should be.
-pub fn read_json_lines<T: serde::de::DeserializeOwned>(path: &Path, what: &str) -> Result<Vec<T>> {
-    let io = |source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let text = std::fs::read_to_string(path).map_err(io)?;
-    text.lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty())
-        .map(|(n, l)| {
-            serde_json::from_str(l).map_err(|e| Error::Parse {
-                path: path.to_path_buf(),
-                line: n + 1,
-                message: format!("not {what} line: {e}"),
-            })
-        })
-        .collect()
-}
+/// What an episode line is, in errors.
+pub const EPISODE: &str = "an episode";
 
 /// What every episode of a sweep plays with: the ball, the table and rack,
 /// the world's ranges and the planner.
@@ -299,6 +184,7 @@ pub fn run(
                 step_share: None,
                 error: Some(e.to_string()),
                 world: world.drawn().cloned(),
+                sweep_size: None,
             },
         }
     };
@@ -401,12 +287,13 @@ impl Summary {
         );
         s.push_str("cup  episodes  hits  rate\n");
         for (k, (n, h)) in self.per_cup.iter().enumerate() {
+            // A cup no episode aimed at (in a shard, say) has no rate.
             let rate = if *n > 0 {
-                100.0 * *h as f64 / *n as f64
+                format!("{:5.1} %", 100.0 * *h as f64 / *n as f64)
             } else {
-                0.0
+                format!("{:>7}", "—")
             };
-            s.push_str(&format!("{k:>3}  {n:>8}  {h:>4}  {rate:5.1} %\n"));
+            s.push_str(&format!("{k:>3}  {n:>8}  {h:>4}  {rate}\n"));
         }
         for f in self.failures.iter().take(20) {
             s.push_str(&format!("  failed: {f}\n"));
@@ -421,23 +308,6 @@ impl Summary {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn shards_parse_as_i_of_n_and_reject_the_rest() {
-        let s: Shard = "2/3".parse().unwrap();
-        assert_eq!(s, Shard::new(2, 3).unwrap());
-        assert_eq!(s.to_string(), "2/3");
-        assert_eq!(s.indices(8), vec![1, 4, 7]);
-        for bad in ["3", "x/3", "1/y", "0/3", "4/3", "1/0", "-1/3", "1/2/3"] {
-            match bad.parse::<Shard>().unwrap_err() {
-                Error::InvalidArgument { name: "shard", .. } => {}
-                other => panic!("{bad}: {other:?}"),
-            }
-        }
-        let err = "4/3".parse::<Shard>().unwrap_err().to_string();
-        assert!(err.contains("4/3") && err.contains("1 <= I <= N"), "{err}");
-        assert!(shard_indices(5, (4, 3)).is_err());
-    }
 
     fn line(index: usize, hit: bool) -> EpisodeLine {
         EpisodeLine {
@@ -456,6 +326,7 @@ mod tests {
             step_share: Some(0.5),
             error: None,
             world: None,
+            sweep_size: None,
         }
     }
 
@@ -463,9 +334,9 @@ mod tests {
     fn episode_lines_round_trip_and_bad_lines_name_file_and_line() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("a.jsonl");
-        let writer = EpisodeWriter::create(&path).unwrap();
-        writer.write(&line(0, true));
-        writer.write(&line(1, false));
+        let writer = crate::harness::jsonl::LineWriter::create(&path).unwrap();
+        writer.write_json(&line(0, true));
+        writer.write_json(&line(1, false));
         writer.finish().unwrap();
         let lines = read_episode_lines(&path).unwrap();
         assert_eq!(lines.len(), 2);
@@ -481,10 +352,26 @@ mod tests {
             err.to_string().contains("a.jsonl:5: not an episode line"),
             "{err}"
         );
-        assert!(EpisodeWriter::create(&dir.path().join("no/such.jsonl")).is_err());
         let err = read_episode_lines(&dir.path().join("none.jsonl"))
             .unwrap_err()
             .to_string();
         assert!(err.contains("none.jsonl"), "{err}");
+    }
+
+    #[test]
+    fn a_cup_no_episode_aimed_at_has_no_rate() {
+        // A shard of every third episode aims at cups 0 and 3 only.
+        let text = Summary::of(&[line(0, true), line(3, false)]).to_text();
+        let row = |k: usize| {
+            text.lines()
+                .find(|l| l.starts_with(&format!("{k:>3}  ")))
+                .unwrap()
+                .to_owned()
+        };
+        assert!(row(0).ends_with("100.0 %"), "{text}");
+        assert!(row(3).ends_with("  0.0 %"), "{text}");
+        for k in [1, 2, 4, 5] {
+            assert!(row(k).ends_with('—') && !row(k).contains('%'), "{text}");
+        }
     }
 }
