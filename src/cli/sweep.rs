@@ -81,17 +81,7 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<()> {
     check_outputs(&[a.out.as_deref()], &[])?;
     let episodes = a.episodes.unwrap_or(0) as usize;
     let indices = this_shard(&a, episodes)?;
-    let (base, layout) = (a.base.seed_base, a.layout.get());
-    let check = |l: &EpisodeLine| {
-        let (seed, target) = sweep::episode_seed(base, l.index, layout.cup_count());
-        differs("seed", l.seed, seed)
-            .or_else(|| differs("target cup", l.target, target))
-            .or_else(|| differs("ball", l.ball, a.ball.ball))
-            .or_else(|| differs("planner", l.planner, a.planner))
-            .or_else(|| differs("table", l.table.unwrap_or(layout.table), layout.table))
-            .or_else(|| differs("rack", l.rack.unwrap_or(layout.rack), layout.rack))
-            .or_else(|| differs("sweep size", l.sweep_size.unwrap_or(episodes), episodes))
-    };
+    let check = |l: &EpisodeLine| episode_differs(&a, episodes, l);
     let (file, done) = open_out(&a, sweep::EPISODE, &indices, |l: &EpisodeLine| l.index, check)?;
     let todo = resume::todo(&indices, &done, |l| l.index);
     let bar = indicatif::ProgressBar::new(todo.len() as u64);
@@ -104,7 +94,8 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<()> {
         }
         bar.inc(1);
     };
-    let mut lines = sweep::run(&setup(&a), base, &todo, a.jobs as usize, &on_done)?;
+    let (base, jobs) = (a.base.seed_base, a.jobs as usize);
+    let mut lines = sweep::run(&setup(&a), base, &todo, jobs, &on_done)?;
     bar.finish_and_clear();
     if let Some(f) = file {
         f.finish()?;
@@ -113,6 +104,28 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<()> {
     lines.sort_by_key(|l| l.index);
     let summary = Summary::of(&lines);
     a.output.print(&summary, || summary.to_text())
+}
+
+/// How an episode line a sweep of `episodes` resumes from is not its own.
+fn episode_differs(a: &SweepArgs, episodes: usize, l: &EpisodeLine) -> Option<String> {
+    let layout = a.layout.get();
+    let (seed, target) = sweep::episode_seed(a.base.seed_base, l.index, layout.cup_count());
+    differs("seed", l.seed, seed)
+        .or_else(|| differs("target cup", l.target, target))
+        .or_else(|| differs("ball", l.ball, a.ball.ball))
+        .or_else(|| differs("planner", l.planner, a.planner))
+        .or_else(|| differs("table", l.table.unwrap_or(layout.table), layout.table))
+        .or_else(|| differs("rack", l.rack.unwrap_or(layout.rack), layout.rack))
+        .or_else(|| differs("sweep size", l.sweep_size.unwrap_or(episodes), episodes))
+}
+
+/// How a game line a sweep of `games` resumes from is not its own.
+fn game_differs(a: &SweepArgs, games: usize, l: &GameLine) -> Option<String> {
+    let report = l.report.as_ref();
+    differs("seed", l.seed, game_sweep::game_seed(a.base.seed_base, l.index))
+        .or_else(|| differs("ball", report.map_or(a.ball.ball, |r| r.ball), a.ball.ball))
+        .or_else(|| differs("planner", report.map_or(a.planner, |r| r.planner), a.planner))
+        .or_else(|| differs("sweep size", l.sweep_size.unwrap_or(games), games))
 }
 
 /// The indices of `0..n` this task runs: all, the `--shard I/N` given, or
@@ -170,13 +183,7 @@ fn sweep_games(a: &SweepArgs, games: usize) -> anyhow::Result<()> {
     let reracks = check_reracks(&a.rerack, a.layout.get())?;
     let indices = this_shard(a, games)?;
     let base = a.base.seed_base;
-    let check = |l: &GameLine| {
-        let report = l.report.as_ref();
-        differs("seed", l.seed, game_sweep::game_seed(base, l.index))
-            .or_else(|| differs("ball", report.map_or(a.ball.ball, |r| r.ball), a.ball.ball))
-            .or_else(|| differs("planner", report.map_or(a.planner, |r| r.planner), a.planner))
-            .or_else(|| differs("sweep size", l.sweep_size.unwrap_or(games), games))
-    };
+    let check = |l: &GameLine| game_differs(a, games, l);
     let (file, done) = open_out(a, game_sweep::GAME, &indices, |l: &GameLine| l.index, check)?;
     let todo = resume::todo(&indices, &done, |l| l.index);
     let bar = indicatif::ProgressBar::new(todo.len() as u64);
