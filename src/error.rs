@@ -308,10 +308,11 @@ pub enum Error {
         reason: String,
     },
 
-    /// Merged sweep lines with indices missing or given more than once.
+    /// Merged lines of a sweep with indices missing or given more than once.
     /// (`missing` and `duplicated` list the first of their counts.)
-    #[error("{}", incomplete_text(*expected, (*missing_count, missing), (*duplicated_count, duplicated)))]
+    #[error("the sweep from seed base {seed_base} is incomplete: {}", incomplete_text(*expected, (*missing_count, missing), (*duplicated_count, duplicated)))]
     IncompleteSweep {
+        seed_base: u64,
         expected: usize,
         missing_count: usize,
         missing: Vec<usize>,
@@ -355,7 +356,7 @@ fn incomplete_text(expected: usize, missing: (usize, &[usize]), duplicated: (usi
             list(duplicated)
         ));
     }
-    format!("the sweep is incomplete: indices {}", parts.join("; "))
+    format!("indices {}", parts.join("; "))
 }
 
 /// Shorthand used throughout the crate.

@@ -195,10 +195,15 @@ fn a_killed_shard_is_finished_by_resume_with_nothing_lost_or_twice() {
     assert_eq!(indices(&file).len(), 3);
 }
 
-/// An episode line of index `k` of a sweep of `size`.
+/// An episode line of index `k` of a sweep from seed base 9 of `size`.
 fn episode(k: usize, size: Option<usize>) -> String {
+    episode_from(9, k, size)
+}
+
+fn episode_from(base: u64, k: usize, size: Option<usize>) -> String {
+    let (seed, target) = beerpong::harness::sweep::episode_seed(base, k, 6);
     let mut v = serde_json::json!({
-        "index": k, "seed": 100 + k, "target": k % 6, "ball": "seed", "planner": "model",
+        "index": k, "seed": seed, "target": target, "ball": "seed", "planner": "model",
         "hit": true, "landed_cup": k % 6, "miss_m": 0.001, "wall_time_s": 1.0,
         "sim_time_s": 10.0, "step_share": 0.9, "error": null
     });
@@ -222,13 +227,14 @@ fn summarize_names_missing_and_duplicated_episodes() {
     let out = summarize(&[&a, &c]);
     assert_eq!(out.status.code(), Some(1));
     assert!(
-        stderr(&out).contains("the sweep is incomplete: indices 2 of 6 missing (1, 4)"),
+        stderr(&out).contains("the sweep from seed base 9 is incomplete: indices 2 of 6 missing (1, 4)"),
         "{}",
         stderr(&out)
     );
     let s: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(s["episodes"], 4, "the summary is still printed");
-    assert_eq!(s["coverage"]["missing"], serde_json::json!([1, 4]));
+    assert_eq!(s["sweeps"][0]["missing"], serde_json::json!([1, 4]));
+    assert_eq!(s["sweeps"][0]["seed_base"], 9);
     // A shard merged twice: its episodes named, and counted once.
     let b = write("b", &[1, 4], Some(6));
     let out = summarize(&[&a, &b, &c, &b]);
@@ -244,7 +250,30 @@ fn summarize_names_missing_and_duplicated_episodes() {
     let out = run(beerpong().arg("summarize").args([&a, &b, &c]));
     assert!(out.status.success(), "{}", stderr(&out));
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("all 6 episodes of the sweep, each once"), "{text}");
+    assert!(
+        text.contains("seed base 9: all 6 episodes of the sweep, each once"),
+        "{text}"
+    );
+    // Two sweeps of the same indices from other seed bases: no duplicates,
+    // each checked on its own (the second lacks its index 2).
+    let one = dir.path().join("one");
+    std::fs::write(
+        &one,
+        (0..3).map(|k| episode_from(1, k, Some(3))).collect::<String>(),
+    )
+    .unwrap();
+    let three = dir.path().join("three");
+    std::fs::write(&three, [0, 1].map(|k| episode_from(3, k, Some(3))).concat()).unwrap();
+    let out = summarize(&[&one, &three]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        stderr(&out).contains("the sweep from seed base 3 is incomplete: indices 1 of 3 missing (2)"),
+        "{}",
+        stderr(&out)
+    );
+    let s: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(s["episodes"], 5);
+    assert_eq!(s["sweeps"][0]["duplicated_count"], 0);
     // The last shard missing: the lines' sweep size tells.
     let out = summarize(&[&a, &b]);
     assert!(stderr(&out).contains("2 of 6 missing (2, 5)"), "{}", stderr(&out));

@@ -5,10 +5,10 @@ use super::args::{
 };
 use crate::brain::throw::Planner;
 use crate::harness::game_sweep::{self, GameLine, GameSummary};
-use crate::harness::jsonl::{Coverage, LineWriter, first_of_each};
+use crate::harness::jsonl::{Coverage, LineWriter, coverage_by_sweep, first_of_each};
 use crate::harness::resume::{self, differs};
 use crate::harness::shard::{self, ShardArg};
-use crate::harness::sweep::{self, EpisodeLine, Summary};
+use crate::harness::sweep::{self, EpisodeLine, Summary, seed_base_of as base_of};
 use clap::Args;
 use std::path::PathBuf;
 
@@ -229,54 +229,61 @@ pub fn summarize(a: SummarizeArgs) -> anyhow::Result<()> {
         for f in &a.files {
             lines.extend(game_sweep::read_game_lines(f)?);
         }
-        let coverage = coverage(&lines, |l| (l.index, l.sweep_size));
-        let lines = first_of_each(lines, |l| l.index);
+        let coverage = coverage_by_sweep(
+            lines
+                .iter()
+                .map(|l| (base_of(l.seed, l.index), l.index, l.sweep_size)),
+        );
+        let lines = first_of_each(lines, |l| (l.seed, l.index));
         return print_merged(&a, &GameSummary::of(&lines), |s| s.to_text(), coverage, "games");
     }
     let mut lines = Vec::new();
     for f in &a.files {
         lines.extend(sweep::read_episode_lines(f)?);
     }
-    let coverage = coverage(&lines, |l| (l.index, l.sweep_size));
-    let lines = first_of_each(lines, |l| l.index);
+    let coverage = coverage_by_sweep(
+        lines
+            .iter()
+            .map(|l| (base_of(l.seed, l.index), l.index, l.sweep_size)),
+    );
+    let lines = first_of_each(lines, |l| (l.seed, l.index));
     print_merged(&a, &Summary::of(&lines), |s| s.to_text(), coverage, "episodes")
 }
 
-/// Which indices of the sweep the lines hold (its size as the lines say).
-fn coverage<L>(lines: &[L], key: impl Fn(&L) -> (usize, Option<usize>)) -> Coverage {
-    let keys: Vec<_> = lines.iter().map(key).collect();
-    let indices: Vec<usize> = keys.iter().map(|k| k.0).collect();
-    Coverage::of(&indices, keys.iter().filter_map(|k| k.1).max())
-}
-
-/// A summary of merged lines and their coverage, as JSON or text.
+/// A summary of merged lines and the coverage of each sweep among them, as
+/// JSON or text.
 #[derive(serde::Serialize)]
 struct Merged<'a, S> {
     #[serde(flatten)]
     summary: &'a S,
-    coverage: &'a Coverage,
+    sweeps: &'a [Coverage],
 }
 
 fn print_merged<S: serde::Serialize>(
     a: &SummarizeArgs,
     summary: &S,
     text: impl FnOnce(&S) -> String,
-    coverage: Coverage,
+    sweeps: Vec<Coverage>,
     what: &str,
 ) -> anyhow::Result<()> {
     let merged = Merged {
         summary,
-        coverage: &coverage,
+        sweeps: &sweeps,
     };
     a.output.print(&merged, || {
         let mut s = text(summary);
-        if coverage.check().is_ok() {
+        for c in sweeps.iter().filter(|c| c.check().is_ok()) {
             s.push_str(&format!(
-                "all {} {what} of the sweep, each once\n",
-                coverage.expected
+                "seed base {}: all {} {what} of the sweep, each once\n",
+                c.seed_base, c.expected
             ));
         }
         s
     })?;
-    Ok(coverage.check()?)
+    // Every incomplete sweep is named (on stderr) before the error.
+    let problems: Vec<_> = sweeps.iter().filter_map(|c| c.check().err()).collect();
+    for p in problems.iter().skip(1) {
+        eprintln!("error: {p}");
+    }
+    problems.into_iter().next().map_or(Ok(()), |p| Err(p.into()))
 }

@@ -6,7 +6,9 @@
 use crate::error::{Error, Result};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
+use std::collections::{BTreeMap, HashSet};
 use std::fs::{File, OpenOptions};
+use std::hash::Hash;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -161,10 +163,12 @@ pub fn read_to_resume<T: DeserializeOwned>(path: &Path, what: &str) -> Result<Ve
     Ok(read.lines)
 }
 
-/// Which indices of a sweep of `expected` merged lines are missing, and
-/// which come more than once (the first [`Coverage::LISTED`] of each).
+/// Which indices of a sweep (from `seed_base`) of `expected` merged lines
+/// are missing, and which come more than once (the first
+/// [`Coverage::LISTED`] of each).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct Coverage {
+    pub seed_base: u64,
     pub expected: usize,
     pub missing_count: usize,
     pub missing: Vec<usize>,
@@ -179,7 +183,7 @@ impl Coverage {
 
     /// Of the lines' `indices`, a sweep of `size` (as its lines record), or
     /// else up to the highest index seen.
-    pub fn of(indices: &[usize], size: Option<usize>) -> Coverage {
+    pub fn of(seed_base: u64, indices: &[usize], size: Option<usize>) -> Coverage {
         let mut sorted = indices.to_vec();
         sorted.sort_unstable();
         let seen_to = sorted.last().map_or(0, |m| m + 1);
@@ -205,6 +209,7 @@ impl Coverage {
         let duplicated_count = duplicated.len();
         duplicated.truncate(Self::LISTED);
         Coverage {
+            seed_base,
             expected,
             missing_count: missing_count as usize,
             missing,
@@ -219,6 +224,7 @@ impl Coverage {
             return Ok(());
         }
         Err(Error::IncompleteSweep {
+            seed_base: self.seed_base,
             expected: self.expected,
             missing_count: self.missing_count,
             missing: self.missing.clone(),
@@ -228,11 +234,26 @@ impl Coverage {
     }
 }
 
-/// `lines` with each index kept once (its first line), so that a summary
+/// The coverage of each sweep among merged lines, given as (seed base,
+/// index, the sweep's size if recorded), in order of seed base.
+pub fn coverage_by_sweep(keys: impl IntoIterator<Item = (u64, usize, Option<usize>)>) -> Vec<Coverage> {
+    let mut sweeps: BTreeMap<u64, (Vec<usize>, Option<usize>)> = BTreeMap::new();
+    for (base, index, size) in keys {
+        let sweep = sweeps.entry(base).or_default();
+        sweep.0.push(index);
+        sweep.1 = sweep.1.max(size);
+    }
+    sweeps
+        .into_iter()
+        .map(|(base, (indices, size))| Coverage::of(base, &indices, size))
+        .collect()
+}
+
+/// `lines` with each `key` kept once (its first line), so that a summary
 /// counts an episode once however often shards ran it.
-pub fn first_of_each<L>(lines: Vec<L>, index_of: impl Fn(&L) -> usize) -> Vec<L> {
-    let mut seen = std::collections::HashSet::new();
-    lines.into_iter().filter(|l| seen.insert(index_of(l))).collect()
+pub fn first_of_each<L, K: Hash + Eq>(lines: Vec<L>, key: impl Fn(&L) -> K) -> Vec<L> {
+    let mut seen = HashSet::new();
+    lines.into_iter().filter(|l| seen.insert(key(l))).collect()
 }
 
 #[cfg(test)]
@@ -306,28 +327,41 @@ mod tests {
 
     #[test]
     fn coverage_names_missing_and_duplicated_indices() {
-        let c = Coverage::of(&[0, 2, 2, 3], Some(6));
+        let c = Coverage::of(7, &[0, 2, 2, 3], Some(6));
         assert_eq!(
             (c.expected, &c.missing[..], &c.duplicated[..]),
             (6, &[1, 4, 5][..], &[2][..])
         );
         let err = c.check().unwrap_err();
-        assert!(matches!(err, Error::IncompleteSweep { expected: 6, .. }));
+        assert!(matches!(
+            err,
+            Error::IncompleteSweep {
+                seed_base: 7,
+                expected: 6,
+                ..
+            }
+        ));
         let text = err.to_string();
         assert!(
             text.contains("3 of 6 missing (1, 4, 5)") && text.contains("1 given more than once (2)"),
             "{text}"
         );
         // Without the sweep's size, up to the highest index seen.
-        assert_eq!(Coverage::of(&[1, 0, 3], None).missing, vec![2]);
-        assert!(Coverage::of(&[1, 0, 2], Some(3)).check().is_ok());
-        assert!(Coverage::of(&[], None).check().is_ok());
+        assert_eq!(Coverage::of(0, &[1, 0, 3], None).missing, vec![2]);
+        assert!(Coverage::of(0, &[1, 0, 2], Some(3)).check().is_ok());
+        assert!(Coverage::of(0, &[], None).check().is_ok());
         // An index far out is counted, its gap listed only so far.
-        let far = Coverage::of(&[0, usize::MAX - 1], None);
+        let far = Coverage::of(0, &[0, usize::MAX - 1], None);
         assert_eq!((far.expected, far.missing_count), (usize::MAX, usize::MAX - 2));
         assert_eq!(far.missing.len(), Coverage::LISTED);
         assert_eq!(far.missing[0], 1);
         let kept = first_of_each(vec![(0, 'a'), (1, 'b'), (0, 'c')], |l| l.0);
         assert_eq!(kept, vec![(0, 'a'), (1, 'b')]);
+        // Two sweeps of the same indices from two seed bases are not
+        // duplicates of each other; each is checked on its own.
+        let by_sweep = coverage_by_sweep([(1, 0, Some(2)), (3, 0, None), (1, 1, None), (3, 0, None)]);
+        assert_eq!(by_sweep.len(), 2);
+        assert!(by_sweep[0].check().is_ok());
+        assert_eq!((by_sweep[1].seed_base, by_sweep[1].duplicated_count), (3, 1));
     }
 }

@@ -75,10 +75,34 @@ impl EpisodeLine {
 /// cups in turn.
 pub fn episode_seed(seed_base: u64, index: usize, cups: usize) -> (u64, usize) {
     // SplitMix64: neighbouring indices get unrelated seeds.
-    let mut z = seed_base.wrapping_add((index as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    let mut z = seed_base.wrapping_add((index as u64 + 1).wrapping_mul(GOLDEN));
+    z = (z ^ (z >> 30)).wrapping_mul(MIX_1);
+    z = (z ^ (z >> 27)).wrapping_mul(MIX_2);
     (z ^ (z >> 31), index % cups.max(1))
+}
+
+const GOLDEN: u64 = 0x9E37_79B9_7F4A_7C15;
+const MIX_1: u64 = 0xBF58_476D_1CE4_E5B9;
+const MIX_2: u64 = 0x94D0_49BB_1331_11EB;
+
+/// The seed base of the sweep whose episode (or game) `index` has `seed`:
+/// [`episode_seed`] undone (each of its steps is a bijection), so that
+/// merged lines tell their sweeps apart without recording the base.
+pub fn seed_base_of(seed: u64, index: usize) -> u64 {
+    let mut z = unshift(seed, 31).wrapping_mul(inverse(MIX_2));
+    z = unshift(z, 27).wrapping_mul(inverse(MIX_1));
+    unshift(z, 30).wrapping_sub((index as u64 + 1).wrapping_mul(GOLDEN))
+}
+
+/// The inverse of `z ^ (z >> s)`: each pass fixes `s` more high bits.
+fn unshift(z: u64, s: u32) -> u64 {
+    (0..64 / s).fold(z, |y, _| z ^ (y >> s))
+}
+
+/// The inverse of an odd `m` modulo 2^64 (Newton's iteration doubles the
+/// correct low bits each step: 5 steps from 3 bits give 96).
+fn inverse(m: u64) -> u64 {
+    (0..5).fold(m, |x, _| x.wrapping_mul(2u64.wrapping_sub(m.wrapping_mul(x))))
 }
 
 /// The I-th (1-based) of N disjoint slices of `0..episodes`.
@@ -356,6 +380,17 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("none.jsonl"), "{err}");
+    }
+
+    #[test]
+    fn the_seed_base_is_found_from_any_episode_seed() {
+        for base in [0, 1, 3, 42, u64::MAX, 0x1234_5678_9ABC_DEF0] {
+            for index in [0, 1, 5, 199, 1_000_003, usize::MAX] {
+                let (seed, _) = episode_seed(base, index, 6);
+                assert_eq!(seed_base_of(seed, index), base, "{base} {index}");
+            }
+        }
+        assert_ne!(seed_base_of(episode_seed(1, 4, 6).0, 5), 1);
     }
 
     #[test]
