@@ -1,5 +1,5 @@
 # beerpong — the two commands of the README, plus a few helpers.
-.PHONY: demo test lint bench setup record
+.PHONY: demo test lint bench setup record slurm-e2e
 
 CARGO ?= cargo
 
@@ -16,6 +16,10 @@ demo: setup
 # The full test suite (release build: the physics tests step a lot).
 test: setup
 	$(CARGO) test --release
+
+# The Slurm examples on a real single-node cluster (as root; CI runs it).
+slurm-e2e: setup
+	bash .ci/slurm-e2e
 
 lint: setup
 	$(CARGO) fmt --check

@@ -69,7 +69,7 @@ fn shard_auto_takes_the_slice_from_slurm_or_kubernetes_and_says_what_is_missing(
         ]));
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(
-        stderr(&out).contains("shard 2/2 (from Slurm array task 6"),
+        stderr(&out).contains("shard 2/2 from Slurm array task 6 of the array from 5"),
         "{}",
         stderr(&out)
     );
@@ -87,7 +87,7 @@ fn shard_auto_takes_the_slice_from_slurm_or_kubernetes_and_says_what_is_missing(
     };
     let out = k8s("1", Some("2"));
     assert!(
-        stderr(&out).contains("shard 2/2 (from Kubernetes Indexed Job index 1)"),
+        stderr(&out).contains("shard 2/2 from Kubernetes Indexed Job index 1"),
         "{}",
         stderr(&out)
     );

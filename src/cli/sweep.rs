@@ -137,7 +137,7 @@ fn this_shard(a: &SweepArgs, n: usize) -> anyhow::Result<Vec<usize>> {
         Some(ShardArg::Auto) => {
             let shards = a.shards.map(|k| k as usize);
             let (s, source) = shard::from_env(|k| std::env::var(k).ok(), shards)?;
-            eprintln!("shard {s} (from {source})");
+            eprintln!("shard {s} from {source}");
             s
         }
     };

@@ -109,7 +109,7 @@ impl std::fmt::Display for ShardSource {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             ShardSource::Slurm { id, min, step } => {
-                write!(f, "Slurm array task {id} (array from {min}, step {step})")
+                write!(f, "Slurm array task {id} of the array from {min}, step {step}")
             }
             ShardSource::Kubernetes { index } => write!(f, "Kubernetes Indexed Job index {index}"),
         }
