@@ -96,6 +96,7 @@ fn the_six_joint_swing_reaches_the_regulation_rack_with_the_seed_ball_not_the_pi
         let peak = r.peak_joint_speed_frac;
         assert!(peak[0] > 0.5 && peak[4] > 0.5, "{peak:?}");
         assert!(peak.iter().all(|&p| p <= 1.0), "{peak:?}");
+        assert_planned_flight_is_free(&r.planned_path, r.planned_spin.expect("a rollout's spin"));
     }
     let mut w = world(BallKind::Pingpong, Layout::new(Table::Regulation, Rack::Ten));
     let err = play::episode(&mut w, Planner::Model, 3, 0).unwrap_err();
@@ -111,4 +112,27 @@ fn the_six_joint_swing_reaches_the_regulation_rack_with_the_seed_ball_not_the_pi
         }
         other => panic!("{other:?}"),
     }
+}
+
+/// The planned flight starts where the ball flies free: the flight model
+/// from its first points (1 ms apart) follows it to the floor. (The
+/// six-joint swing's opening fingers push the ball for some 40 ms after
+/// the weld lets go; from the let-go, the model is off by decimetres.)
+fn assert_planned_flight_is_free(path: &[nalgebra::Vector3<f64>], spin: nalgebra::Vector3<f64>) {
+    use beerpong::brain::ballistics::BallState;
+    let flight = beerpong::brain::knowledge::flight_model(BallKind::Seed);
+    let mut s = BallState {
+        pos: path[0],
+        vel: (4.0 * path[1] - 3.0 * path[0] - path[2]) / 2e-3,
+        omega: spin,
+    };
+    let mut worst: f64 = 0.0;
+    for p in &path[1..] {
+        s = flight.step(&s, 1e-3);
+        worst = worst.max((s.pos - p).norm());
+    }
+    assert!(path.len() > 300, "{} points", path.len());
+    // Measured: 0.5 mm for cup 0, 0.1 mm for cup 9 (the spin included:
+    // 6.8 mm without it).
+    assert!(worst < 2e-3, "the planned flight leaves free flight by {worst} m");
 }

@@ -23,6 +23,7 @@ pub mod timeline;
 pub mod twin;
 pub mod vision;
 
+use crate::brain::ballistics::BallState;
 use crate::brain::calibration::{CalibrationConfig, calibrate};
 use crate::brain::control::TrackingStats;
 
@@ -31,9 +32,7 @@ use crate::brain::perception::CameraFrame;
 use crate::brain::pick::{PickConfig, PickPlan};
 use crate::brain::rack::{RackMemory, RackView};
 use crate::brain::runner::Runner;
-use crate::brain::throw::{
-    Belief, ModelPlanner, Planner, SeedPlanner, ThrowConfig, ThrowPlan, ThrowPlanner, nominal_release,
-};
+use crate::brain::throw::{Belief, ModelPlanner, Planner, SeedPlanner, ThrowConfig, ThrowPlan, ThrowPlanner};
 use crate::brain::timeline::Phase;
 use crate::brain::twin::Twin;
 use crate::brain::vision::{CupConfig, DetectedCup, PinholeCamera};
@@ -366,11 +365,12 @@ impl<T: ThrowPlanner> Player<T> {
             let (rim, aimed) = (cups[target], belief.cups[target]);
             self.execute(runner, plan, &belief, log)?;
             let t = log.release_time.unwrap_or(f64::NAN);
-            let planned = log.throw.as_ref().map(|p| nominal_release(&p.swing, &belief));
+            let planned = log.throw.as_ref().map(|p| planned_start(p, &belief));
             let watched = match planned {
-                Some(planned) => {
+                Some((planned, let_go)) => {
                     let flight = &self.knowledge.flight;
-                    observe::watch_landing(runner, &camera, flight, &planned, &log.planned_path, t, aimed.z)?
+                    let path = &log.planned_path;
+                    observe::watch_landing(runner, &camera, flight, &planned, path, t + let_go, aimed.z)?
                 }
                 None => None,
             };
@@ -427,12 +427,48 @@ impl<T: ThrowPlanner> Player<T> {
     }
 }
 
-/// The flight model's path from a plan's nominal release state to the floor.
+/// Ticks of the planned path a second (the brain's own model's step).
+const PATH_STEP: f64 = 1e-3;
+
+/// The ball's state as planned when the hand lets it go, and when that is
+/// after the release instant the swing was timed for (s): where the chosen
+/// rollout had it, else the swing's nominal release state, at once.
+fn planned_start(plan: &ThrowPlan, belief: &Belief) -> (BallState, f64) {
+    let nominal = crate::brain::throw::nominal_release(&plan.swing, belief);
+    match plan.imagined.as_ref().map(|f| (f.path.as_slice(), f)) {
+        Some(([p0, p1, p2, ..], f)) => (
+            BallState {
+                pos: *p0,
+                // Second order, one-sided: the chord's velocity is that of
+                // half a tick later (g dt / 2 off, 3 mm over a flight).
+                vel: (4.0 * p1 - 3.0 * p0 - p2) / (2.0 * PATH_STEP),
+                omega: f.spin,
+            },
+            f.let_go_after,
+        ),
+        _ => (nominal, 0.0),
+    }
+}
+
+/// The planned flight from the let-go to the floor, a point a tick: the
+/// chosen rollout's to the rims' height, the flight model's on from there.
 fn planned_path(k: &Knowledge, plan: &ThrowPlan, belief: &Belief) -> Vec<Vector3<f64>> {
-    let mut s = crate::brain::throw::nominal_release(&plan.swing, belief);
-    let mut path = vec![s.pos];
+    let mut path = plan.imagined.as_ref().map(|f| f.path.clone()).unwrap_or_default();
+    let mut s = match path.as_slice() {
+        [.., a, b] => BallState {
+            pos: *b,
+            vel: (b - a) / PATH_STEP,
+            // The spin decays little over a flight (the model's angular drag).
+            omega: plan.imagined.as_ref().map_or(Vector3::zeros(), |f| f.spin),
+        },
+        _ => {
+            let (s, _) = planned_start(plan, belief);
+            path = vec![s.pos];
+            s
+        }
+    };
     while s.pos.z > 0.0 && path.len() < 3000 {
-        s = k.flight.step(&s, 1e-3);
+        s = k.flight.step(&s, PATH_STEP);
         path.push(s.pos);
     }
     path

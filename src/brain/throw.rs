@@ -22,7 +22,7 @@ use crate::brain::knowledge;
 use crate::brain::limits::Limits;
 use crate::brain::runner::{FINGERS_OPEN, Runner};
 use crate::brain::timeline::Phase;
-use crate::brain::twin::{Twin, TwinStart};
+use crate::brain::twin::{ImaginedFlight, Twin, TwinStart};
 use crate::error::{Error, LimitKind, Result, Unreachable};
 use crate::io::Command;
 use crate::plant::{BallKind, check_cup};
@@ -274,6 +274,11 @@ pub struct ThrowPlan {
     /// Predicted miss at rim height in the final rollout (m).
     pub predicted_miss: f64,
     pub rollouts: usize,
+    /// The chosen rollout's flight, to the rims' height (`None` for a
+    /// planner without rollouts): when the hand lets go and where the
+    /// ball then is, which the set-points' nominal release state is not
+    /// where a fast wrist carries the ball on for some milliseconds.
+    pub imagined: Option<ImaginedFlight>,
 }
 
 fn unreachable(target: &Vector3<f64>, reason: Unreachable) -> Error {
@@ -400,7 +405,8 @@ pub fn execute_swing(runner: &mut Runner, swing: &Swing, finger_lead: f64) -> Re
 }
 
 /// One rollout of a swing in the brain's imagined world, started from what
-/// the robot senses and believes; returns the imagined rim crossing.
+/// the robot senses and believes; returns the imagined rim crossing and
+/// the imagined flight.
 fn rollout(
     twin: &mut Twin,
     runner: &Runner,
@@ -408,7 +414,7 @@ fn rollout(
     swing: &Swing,
     cfg: &ThrowConfig,
     rim_z: f64,
-) -> Result<Option<Vector3<f64>>> {
+) -> Result<(Option<Vector3<f64>>, Option<ImaginedFlight>)> {
     twin.reset(&TwinStart {
         observation: runner.sense(),
         ball_in_ee: belief.ball_in_ee,
@@ -423,9 +429,10 @@ fn rollout(
     r.latency_ticks = belief.latency_ticks;
     r.hold = hold;
     r.fingers = fingers;
-    execute_swing(&mut r, swing, cfg.finger_lead)?;
+    let released = execute_swing(&mut r, swing, cfg.finger_lead)?;
     let still = Command::hold(r.fingers);
-    twin.fly_to(rim_z, 3.0, &still)
+    let crossing = twin.fly_to(rim_z, 3.0, &still)?;
+    Ok((crossing, twin.flight_since(released)))
 }
 
 /// Which planner throws.
@@ -501,6 +508,7 @@ pub fn plan_throw_seed(
         release_vel: n.vel,
         predicted_miss: f64::NAN,
         rollouts: 0,
+        imagined: None,
     })
 }
 
@@ -583,7 +591,7 @@ fn plan_with(
     };
     // Stage 2: Newton steps on the rollouts in the copy of the simulation,
     // keeping the best.
-    let mut best: Option<(f64, f64, f64)> = None;
+    let mut best: Option<(f64, f64, f64, Option<ImaginedFlight>)> = None;
     let mut rollouts = 0;
     // A Newton step past the fastest swing is tried at the fastest first: a
     // step can overshoot; only a fastest swing that still falls short makes
@@ -607,7 +615,8 @@ fn plan_with(
         }
         let swing = swing_for(&rim, scale, aim_offset, shape, cfg, &limits, dt)?;
         rollouts += 1;
-        let Some(c) = rollout(twin, runner, belief, &swing, cfg, rim.z)? else {
+        let (crossing, flight) = rollout(twin, runner, belief, &swing, cfg, rim.z)?;
+        let Some(c) = crossing else {
             scale *= 1.02;
             continue;
         };
@@ -617,8 +626,8 @@ fn plan_with(
         log::debug!(
             "rollout {rollouts}: scale {scale:.5} aim {aim_offset:.5} -> along {along:.4} side {side:.4}"
         );
-        if best.is_none_or(|(m, _, _)| miss < m) {
-            best = Some((miss, scale, aim_offset));
+        if best.as_ref().is_none_or(|(m, ..)| miss < *m) {
+            best = Some((miss, scale, aim_offset, flight));
         }
         if miss < cfg.tolerance {
             break;
@@ -626,7 +635,7 @@ fn plan_with(
         scale -= along / slope;
         aim_offset -= side / rim.xy().norm();
     }
-    let (miss, scale, aim_offset) = best.ok_or(Error::NoThrow { cup })?;
+    let (miss, scale, aim_offset, imagined) = best.ok_or(Error::NoThrow { cup })?;
     let swing = swing_for(&rim, scale, aim_offset, shape, cfg, &limits, dt)?;
     let s = nominal_release(&swing, belief);
     Ok(ThrowPlan {
@@ -639,6 +648,7 @@ fn plan_with(
         release_vel: s.vel,
         predicted_miss: miss,
         rollouts,
+        imagined,
     })
 }
 

@@ -17,6 +17,34 @@ pub struct Twin {
     /// The command latency as the brain measured it: commands wait here
     /// this many ticks before they act.
     delay: VecDeque<Command>,
+    /// The imagined ball after each tick since the reset.
+    trace: Vec<Tick>,
+}
+
+/// The imagined ball at one tick.
+#[derive(Debug, Clone, Copy)]
+struct Tick {
+    time: f64,
+    pos: Vector3<f64>,
+    spin: Vector3<f64>,
+    held: bool,
+}
+
+/// A ball whose acceleration departs from gravity's by more than this
+/// (m/s²) is being pushed; air drag is at most a few tenths.
+const FREE_FLIGHT_ACCEL_TOLERANCE: f64 = 2.0;
+
+/// The imagined ball's flight once the hand has let it go.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImaginedFlight {
+    /// From the release instant the swing was timed for to the tick at
+    /// which the hand had let go (s): the fingers' latency and the servos'
+    /// lag, over which the hand still carries the ball along its arc.
+    pub let_go_after: f64,
+    /// The ball's centre from then on, a point a tick.
+    pub path: Vec<Vector3<f64>>,
+    /// Its spin then (rad/s, world frame), which the camera cannot see.
+    pub spin: Vector3<f64>,
 }
 
 impl std::fmt::Debug for Twin {
@@ -55,6 +83,7 @@ impl Twin {
         Ok(Twin {
             scene: knowledge::load_model(ball, table)?,
             delay: VecDeque::new(),
+            trace: Vec::new(),
         })
     }
 
@@ -108,7 +137,32 @@ impl Twin {
         let acting = queue.pop_front().unwrap_or(start.last_command);
         twin.actuate(&acting)?;
         self.delay = queue;
+        self.trace.clear();
         twin.sim.forward()
+    }
+
+    /// The imagined ball's flight after time `t` (the robot's clock), from
+    /// the first tick it flies free: the hand no longer holds it and
+    /// nothing pushes it any more (the opening fingers can, for a few
+    /// milliseconds after the weld lets go). `None` if it never let go.
+    pub fn flight_since(&self, t: f64) -> Option<ImaginedFlight> {
+        let later: Vec<&Tick> = self.trace.iter().filter(|k| k.time >= t - 1e-9).collect();
+        let let_go = later.iter().position(|k| !k.held)?;
+        let dt = self.period();
+        let g = Vector3::from(self.scene.sim.model().options().gravity);
+        // The last tick at which the ball accelerates otherwise than under
+        // gravity (drag is a few hundredths of g): a push.
+        let pushed = (let_go.max(1)..later.len().saturating_sub(1)).rev().find(|&k| {
+            let a = (later[k + 1].pos - 2.0 * later[k].pos + later[k - 1].pos) / (dt * dt);
+            (a - g).norm() > FREE_FLIGHT_ACCEL_TOLERANCE
+        });
+        let start = pushed.map_or(let_go, |k| k + 1);
+        let first = later.get(start)?;
+        Some(ImaginedFlight {
+            let_go_after: first.time - t,
+            path: later[start..].iter().map(|k| k.pos).collect(),
+            spin: first.spin,
+        })
     }
 
     /// The imagined held ball's centre.
@@ -146,7 +200,14 @@ impl Body for Twin {
     fn send(&mut self, command: &Command) -> Result<()> {
         self.delay.push_back(*command);
         let acting = self.delay.pop_front().unwrap_or(*command);
-        self.scene.step_under(&acting)
+        self.scene.step_under(&acting)?;
+        self.trace.push(Tick {
+            time: self.scene.sim.time(),
+            pos: self.ball_position(),
+            spin: self.scene.ball_spin(0),
+            held: self.scene.held_ball().is_some(),
+        });
+        Ok(())
     }
 
     fn capture_window(&mut self, _width: u32, _height: u32, _window: Window) -> Result<RgbImage> {

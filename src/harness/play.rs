@@ -63,9 +63,13 @@ pub struct PlayReport {
     pub world: Option<WorldDraw>,
     #[serde(skip)]
     pub trajectory: Vec<TrajectoryRow>,
-    /// The planned path: the flight model from the nominal release state.
+    /// The planned path from the let-go, a point a millisecond: the chosen
+    /// rollout's, then the flight model's (see `brain::planned_path`).
     #[serde(skip)]
     pub planned_path: Vec<Vector3<f64>>,
+    /// The ball's spin at the let-go in the chosen rollout (rad/s).
+    #[serde(skip)]
+    pub planned_spin: Option<Vector3<f64>>,
 }
 
 impl PlayReport {
@@ -204,6 +208,11 @@ pub fn play(
         predicted_miss_m: log.throw.as_ref().map_or(f64::NAN, |t| t.predicted_miss),
         world: world.drawn().cloned(),
         trajectory: flight,
+        planned_spin: log
+            .throw
+            .as_ref()
+            .and_then(|t| t.imagined.as_ref())
+            .map(|f| f.spin),
         planned_path: log.planned_path,
     })
 }

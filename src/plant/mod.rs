@@ -313,6 +313,14 @@ impl Scene {
         self.sim.forward()
     }
 
+    /// Ball `i`'s angular velocity in the world frame (a free joint's
+    /// angular velocity is in the body's own frame).
+    pub fn ball_spin(&self, i: usize) -> nalgebra::Vector3<f64> {
+        let da = self.sim.model().joint_dof_adr(self.ids.balls[i].joint);
+        let local = nalgebra::Vector3::from_column_slice(&self.sim.qvel()[da + 3..da + 6]);
+        self.sim.body_quat(self.ids.balls[i].body) * local
+    }
+
     /// Sets ball `i`'s linear velocity (world set-up and tests).
     pub fn set_ball_velocity(&mut self, i: usize, v: nalgebra::Vector3<f64>) {
         let da = self.sim.model().joint_dof_adr(self.ids.balls[i].joint);
