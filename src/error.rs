@@ -231,6 +231,29 @@ pub enum Error {
     #[error("cup {cup} does not exist: cups are 0..{}", count.saturating_sub(1))]
     UnknownCup { cup: usize, count: usize },
 
+    /// A called shot that names no cup: the words not understood, and the
+    /// rack's names (empty: a rack named by number only) and count.
+    #[error(
+        "cannot tell which cup \"{text}\" calls{}; the cups are {}numbers 0..{}",
+        if unknown.is_empty() { String::new() } else { format!(" (words not understood: {})", unknown.join(", ")) },
+        if names.is_empty() { String::new() } else { format!("named {} or ", names.iter().map(|n| format!("\"{n}\"")).collect::<Vec<_>>().join(", ")) },
+        count.saturating_sub(1)
+    )]
+    CallNotUnderstood {
+        text: String,
+        unknown: Vec<String>,
+        names: Vec<String>,
+        count: usize,
+    },
+
+    /// A called shot that names more than one cup.
+    #[error("\"{text}\" calls more than one cup: {cups:?}")]
+    CallAmbiguous { text: String, cups: Vec<usize> },
+
+    /// A called cup that is no longer on the table.
+    #[error("the called cup {cup}{} is already gone", name.as_ref().map_or(String::new(), |n| format!(" (\"{n}\")")))]
+    CupGone { cup: usize, name: Option<String> },
+
     /// A cup the throw cannot reach within the joint speed limits: it needs
     /// `needed` m/s at release where the limits give at most `available`.
     #[error(

@@ -93,6 +93,30 @@ fn negative_seeds_and_missing_cups_say_what_is_wrong() {
         ),
         (vec!["play", "--target", "-1"], "got -1"),
         (
+            vec!["play", "--target", "banana"],
+            "(words not understood: banana); the cups are named \"front\", \"middle right\"",
+        ),
+        (
+            vec!["play", "--rack", "ten", "--target", "cup 10"],
+            "cup 10 does not exist",
+        ),
+        (
+            vec!["play", "--call", "front", "--call", "back left"],
+            "one throw takes one call, got 2",
+        ),
+        (
+            vec!["play", "--target", "front", "--call", "back left"],
+            "cannot be used with",
+        ),
+        (
+            vec!["game", "--call", "hit the back"],
+            "words not understood: back",
+        ),
+        (
+            vec!["game", "--call", "front or back left"],
+            "calls more than one cup: [0, 5]",
+        ),
+        (
             vec!["sweep", "--episodes", "2", "--shard", "3/2"],
             "shard = 3/2 is invalid: need I/N with 1 <= I <= N",
         ),

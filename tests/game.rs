@@ -234,3 +234,38 @@ fn cli_game_prints_the_report_as_json() {
         .unwrap();
     assert_eq!(bad.status.code(), Some(2));
 }
+
+/// A game whose first throws are called (`game --call`).
+fn called_game(seed: u64, max_throws: usize, calls: &[&str]) -> beerpong::Result<GameReport> {
+    let mut world = World::new(Scene::load(BallKind::Seed).unwrap())
+        .with_camera()
+        .unwrap();
+    let mut brain = player(BallKind::Seed, Layout::default(), Planner::Model).unwrap();
+    let calls: Vec<String> = calls.iter().map(|c| c.to_string()).collect();
+    let rules = game::GameRules {
+        max_throws,
+        reracks: &Reracks::default(),
+        calls: &calls,
+    };
+    game::called_game(&mut world, brain.as_mut(), Planner::Model, seed, rules, None)
+}
+
+#[test]
+fn a_called_cup_is_thrown_at_and_calling_it_again_once_gone_is_an_error() {
+    let once = called_game(2, 1, &["hit the back left cup"]).unwrap();
+    // The back left: cup 5, at +y (the shooter's left).
+    assert_eq!(once.throw_log[0].target, 5, "{}", once.to_text());
+    let hit = once.throw_log[0].landed_cup == Some(5);
+    // The same game, the cup called twice: once hit, it is gone.
+    match called_game(2, 2, &["back left", "cup 5"]) {
+        Err(beerpong::Error::CupGone { cup: 5, name }) => {
+            assert!(hit, "gone though the first throw missed it");
+            assert_eq!(name.as_deref(), Some("back left"));
+        }
+        Ok(r) => {
+            assert!(!hit, "cup 5 was hit, yet called again: {}", r.to_text());
+            assert!(r.throw_log.iter().all(|t| t.target == 5), "{}", r.to_text());
+        }
+        Err(e) => panic!("{e}"),
+    }
+}

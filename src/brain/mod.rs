@@ -5,6 +5,7 @@
 
 pub mod ballistics;
 pub mod calibration;
+pub mod call;
 pub mod clearance;
 pub mod control;
 pub mod game;
@@ -12,6 +13,7 @@ pub mod kinematics;
 pub mod knowledge;
 pub mod latency;
 pub mod limits;
+pub mod names;
 pub mod observe;
 pub mod perception;
 pub mod pick;
@@ -44,14 +46,16 @@ use crate::plant::{BallKind, check_cup};
 use nalgebra::{Point3, Vector3};
 
 /// What a brain is asked to do in an episode.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Goal {
     /// Pick a ball up and hold it.
     Pick,
     /// Pick a ball up and throw it into cup `cup` (0 = apex).
     Throw { cup: usize },
-    /// Play a game: throw until no cup is left or `max_throws` are spent.
-    Game { max_throws: usize },
+    /// Play a game: throw until no cup is left or `max_throws` are spent;
+    /// the first throws at the cups `calls` name (text, read against the
+    /// rack as seen at each throw: [`call`]), the rest at cups it chooses.
+    Game { max_throws: usize, calls: Vec<String> },
 }
 
 /// What a brain tells of its episode: its own beliefs and plans (never
@@ -300,7 +304,13 @@ impl<T: ThrowPlanner> Player<T> {
     /// it sees a re-rack ([`rack`]); what it learned per metre of throw
     /// holds across one. A look that finds no ball (the ball boy has not
     /// put it back yet) waits and looks again.
-    fn play_game(&mut self, runner: &mut Runner, max_throws: usize, log: &mut BrainLog) -> Result<()> {
+    fn play_game(
+        &mut self,
+        runner: &mut Runner,
+        max_throws: usize,
+        calls: &[String],
+        log: &mut BrainLog,
+    ) -> Result<()> {
         let camera = self.prepare(runner, log)?;
         let k = &self.knowledge;
         let track = TRACK_RADIUS_RIMS * k.cup.rim_radius;
@@ -327,8 +337,14 @@ impl<T: ThrowPlanner> Player<T> {
             {
                 missed_at[last] = if left[last] { missed_at[last] + 1 } else { 0 };
             }
-            let ranked = game::rank_targets(&cups, &left, self.knowledge.cup.rim_radius);
-            let ranked = game::defer_stuck(&ranked, &missed_at);
+            let called = calls.get(log.throws.len());
+            let ranked = match called {
+                Some(text) => vec![self.called_cup(text, &cups, &left)?],
+                None => {
+                    let ranked = game::rank_targets(&cups, &left, self.knowledge.cup.rim_radius);
+                    game::defer_stuck(&ranked, &missed_at)
+                }
+            };
             if ranked.is_empty() {
                 log.cleared = true;
                 break;
@@ -355,7 +371,7 @@ impl<T: ThrowPlanner> Player<T> {
                         chosen = Some((target, plan));
                         break;
                     }
-                    Err(crate::Error::OutOfReach { .. }) => continue,
+                    Err(crate::Error::OutOfReach { .. }) if called.is_none() => continue,
                     Err(e) => return Err(e),
                 }
             }
@@ -394,6 +410,23 @@ impl<T: ThrowPlanner> Player<T> {
             runner.wait((BALL_BOY_WAIT - parked_in).max(0.0))?;
         }
         Ok(())
+    }
+
+    /// The cup `text` calls in the rack as seen (`cups`, those `left`
+    /// standing): named as [`names`] names it now. A called cup not
+    /// standing is an error, not a throw at another.
+    fn called_cup(&self, text: &str, cups: &[Vector3<f64>], left: &[bool]) -> Result<usize> {
+        let rims: Vec<[f64; 2]> = cups.iter().map(|c| [c.x, c.y]).collect();
+        let names = names::cup_names(&rims, self.knowledge.cup.rim_radius).unwrap_or_default();
+        let cup = call::parse_call(text, &names, cups.len())?;
+        if !left[cup] {
+            return Err(crate::Error::CupGone {
+                cup,
+                name: names.get(cup).cloned(),
+            });
+        }
+        log::info!("called: \"{text}\": cup {cup}");
+        Ok(cup)
     }
 
     fn throw_at(
@@ -446,7 +479,7 @@ impl<T: ThrowPlanner> Brain for Player<T> {
         let mut runner = Runner::new(body, self.knowledge.limits);
         let mut log = BrainLog::default();
         match goal {
-            Goal::Game { max_throws } => self.play_game(&mut runner, max_throws, &mut log)?,
+            Goal::Game { max_throws, calls } => self.play_game(&mut runner, max_throws, &calls, &mut log)?,
             Goal::Throw { cup } => {
                 let belief = self.calibrate_look_pick(&mut runner, &mut log)?;
                 self.throw_at(&mut runner, cup, &belief, &mut log)?;

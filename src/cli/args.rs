@@ -200,13 +200,6 @@ pub fn parse_seed(s: &str) -> Result<u64, String> {
         .map_err(|_| format!("seed must be a non-negative integer, got {s}"))
 }
 
-/// A cup index (checked against the rack once the rack is known:
-/// [`check_target`]).
-pub fn parse_cup(s: &str) -> Result<usize, String> {
-    s.parse()
-        .map_err(|_| format!("cup must be a whole number (0 = the apex), got {s}"))
-}
-
 /// A target cup checked by the library's one check against the rack.
 pub fn check_target(cup: usize, layout: Layout) -> anyhow::Result<usize> {
     crate::plant::check_cup(cup, layout.cup_count()).map_err(|e| Usage(e.to_string()).into())
@@ -306,12 +299,6 @@ mod tests {
         assert_eq!(
             parse_seed("-1").unwrap_err(),
             "seed must be a non-negative integer, got -1"
-        );
-        assert_eq!(parse_cup("5"), Ok(5));
-        assert!(
-            parse_cup("-1")
-                .unwrap_err()
-                .contains("whole number (0 = the apex), got -1")
         );
         let err = check_target(6, Layout::default()).unwrap_err();
         assert!(

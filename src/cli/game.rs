@@ -1,6 +1,7 @@
 //! `game`: a whole game, until the rack is cleared or the throws are spent.
 
 use super::args::{BallArg, JsonArg, LayoutArg, RerackArg, SeedArg, VideoArg, WorldArg, check_outputs};
+use super::call::CallArg;
 use crate::brain::{self, throw::Planner};
 use crate::harness::game;
 use clap::Args;
@@ -23,6 +24,11 @@ pub struct GameArgs {
     max_throws: u64,
     #[command(flatten)]
     rerack: RerackArg,
+    /// The first throws' targets, called (then the robot chooses); a cup
+    /// is named as the robot sees the rack at that throw, and one already
+    /// gone is an error.
+    #[command(flatten)]
+    call: CallArg,
     #[command(flatten)]
     video: VideoArg,
     /// Also write each video frame as PNG into this directory. The game's
@@ -38,17 +44,22 @@ pub fn game(a: GameArgs) -> anyhow::Result<()> {
     check_outputs(&[a.video.video.as_deref()], &[a.frames.as_deref()])?;
     let layout = a.layout.get();
     let reracks = a.rerack.get(layout)?;
+    let calls = a.call.calls(layout)?;
     let mut world = a.ball.world_on(layout, &a.world.world)?;
     let mut brain = brain::player(a.ball.ball, layout, a.planner)?;
     let recorder = a.video.recorder(world.truth(), a.frames.as_deref())?;
     let recorder = recorder.map(|r| r.tracking(world.truth())).transpose()?;
-    let r = game::game(
+    let rules = game::GameRules {
+        max_throws: a.max_throws as usize,
+        reracks: &reracks,
+        calls: &calls,
+    };
+    let r = game::called_game(
         &mut world,
         brain.as_mut(),
         a.planner,
         a.seed.seed,
-        a.max_throws as usize,
-        &reracks,
+        rules,
         recorder,
     )?;
     a.output.print(&r, || r.to_text())

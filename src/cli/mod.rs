@@ -6,6 +6,7 @@
 //! output paths are in `args`. The work itself is the library's.
 
 mod args;
+mod call;
 mod game;
 mod model;
 mod pick;

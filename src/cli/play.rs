@@ -1,8 +1,7 @@
 //! `play`: one full episode.
 
-use super::args::{
-    BallArg, JsonArg, LayoutArg, SeedArg, VideoArg, WorldArg, check_outputs, check_target, parse_cup,
-};
+use super::args::{BallArg, JsonArg, LayoutArg, SeedArg, VideoArg, WorldArg, check_outputs};
+use super::call::CallArg;
 use crate::brain::{self, throw::Planner};
 use crate::harness::play;
 use crate::harness::plot;
@@ -13,10 +12,9 @@ use std::path::PathBuf;
 pub struct PlayArgs {
     #[command(flatten)]
     seed: SeedArg,
-    /// Target cup (0 = apex; 0..5 in a six-rack, 0..9 in a ten-rack;
-    /// default: seed mod the rack's count).
-    #[arg(long, value_parser = parse_cup, allow_negative_numbers = true)]
-    target: Option<usize>,
+    /// The target (default: seed mod the rack's count).
+    #[command(flatten)]
+    call: CallArg,
     #[command(flatten)]
     ball: BallArg,
     #[command(flatten)]
@@ -49,8 +47,8 @@ pub fn play(a: PlayArgs) -> anyhow::Result<()> {
     ];
     let layout = a.layout.get();
     let seed = a.seed.seed;
-    let target = match a.target {
-        Some(cup) => check_target(cup, layout)?,
+    let target = match a.call.cup(layout)? {
+        Some(cup) => cup,
         None => play::default_target(seed, layout.cup_count()),
     };
     check_outputs(&files, &[a.frames.as_deref()])?;

@@ -432,11 +432,43 @@ pub fn game(
     reracks: &Reracks,
     recorder: Option<Recorder>,
 ) -> Result<GameReport> {
+    let rules = GameRules {
+        max_throws,
+        reracks,
+        calls: &[],
+    };
+    called_game(world, brain, planner, seed, rules, recorder)
+}
+
+/// How a game is played: its throws, re-racks and called shots.
+#[derive(Debug, Clone, Copy)]
+pub struct GameRules<'a> {
+    pub max_throws: usize,
+    pub reracks: &'a Reracks,
+    /// The first throws' calls (see [`Goal::Game`]).
+    pub calls: &'a [String],
+}
+
+/// [`game`] with the first throws called.
+pub fn called_game(
+    world: &mut World,
+    brain: &mut dyn Brain,
+    planner: Planner,
+    seed: u64,
+    rules: GameRules,
+    recorder: Option<Recorder>,
+) -> Result<GameReport> {
+    let GameRules {
+        max_throws,
+        reracks,
+        calls,
+    } = rules;
+    let calls = calls.to_vec();
     let wall = Instant::now();
     world.set_up(seed)?;
     world.set_time_limit(time_limit_s(max_throws));
     let mut referee = Referee::new(world, seed, reracks.clone(), max_throws, recorder);
-    let run = brain.run(&mut referee, Goal::Game { max_throws });
+    let run = brain.run(&mut referee, Goal::Game { max_throws, calls });
     let Referee {
         world,
         recorder,
