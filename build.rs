@@ -1,6 +1,7 @@
 //! Generates raw bindings to Debian's MuJoCo 2.2.2, builds the C shim that
-//! turns `mju_error` into a recoverable error (see `src/mujoco/shim.c`), and
-//! lists the files of `mjcf/` for the binary to carry (`plant::mjcf`).
+//! turns `mju_error` into a recoverable error (see `src/mujoco/shim.c`),
+//! generates raw bindings to Debian's PocketSphinx (`src/speech/sys.rs`),
+//! and lists the files of `mjcf/` for the binary to carry (`plant::mjcf`).
 
 use std::path::{Path, PathBuf};
 
@@ -58,7 +59,56 @@ fn main() {
     bindings
         .write_to_file(out.join("mujoco_sys.rs"))
         .expect("write bindings to OUT_DIR");
+    bind_pocketsphinx(&out);
     embed_mjcf(&out);
+}
+
+/// Include folders of PocketSphinx and SphinxBase: pkg-config's, or
+/// Debian's where pkg-config is missing.
+fn sphinx_includes() -> Vec<String> {
+    let from_pkg_config = std::process::Command::new("pkg-config")
+        .args(["--cflags-only-I", "pocketsphinx"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).into_owned());
+    match from_pkg_config {
+        Some(flags) => flags.split_whitespace().map(str::to_owned).collect(),
+        None => [
+            "pocketsphinx",
+            "sphinxbase",
+            "x86_64-linux-gnu/sphinxbase",
+            "aarch64-linux-gnu/sphinxbase",
+        ]
+        .map(|d| format!("-I/usr/include/{d}"))
+        .to_vec(),
+    }
+}
+
+/// Writes `pocketsphinx_sys.rs` and links the two libraries.
+fn bind_pocketsphinx(out: &Path) {
+    println!("cargo:rerun-if-changed=src/speech/sys.h");
+    println!("cargo:rustc-link-lib=dylib=pocketsphinx");
+    println!("cargo:rustc-link-lib=dylib=sphinxbase");
+    let bindings = bindgen::Builder::default()
+        .header("src/speech/sys.h")
+        .clang_args(sphinx_includes())
+        .allowlist_function("ps_(init|free|start_utt|process_raw|end_utt|get_hyp|get_prob|get_logmath|set_jsgf_string|set_search|args)")
+        .allowlist_function("cmd_ln_(parse_r|free_r)")
+        .allowlist_function("err_set_logfp")
+        .allowlist_function("logmath_exp")
+        .layout_tests(false)
+        .generate_comments(false)
+        .generate()
+        .unwrap_or_else(|e| {
+            eprintln!(
+                "error: bindgen failed on the PocketSphinx headers: {e} (install the Debian package `libpocketsphinx-dev`)"
+            );
+            std::process::exit(1);
+        });
+    bindings
+        .write_to_file(out.join("pocketsphinx_sys.rs"))
+        .expect("write bindings to OUT_DIR");
 }
 
 /// Writes `mjcf_files.rs`: every file of `mjcf/` as `(name, bytes)`, read

@@ -254,6 +254,26 @@ pub enum Error {
     #[error("the called cup {cup}{} is already gone", name.as_ref().map_or(String::new(), |n| format!(" (\"{n}\")")))]
     CupGone { cup: usize, name: Option<String> },
 
+    /// The speech model is not where it should be.
+    #[error("speech model not found at {}: install the Debian package `pocketsphinx-en-us`", path.display())]
+    SpeechModelMissing { path: PathBuf },
+
+    /// A PocketSphinx call failed.
+    #[error("speech recognition failed at {step} (code {code})")]
+    SpeechDecoder { step: &'static str, code: i32 },
+
+    /// A WAV file that cannot be read.
+    #[error("cannot read {} as a WAV file: {reason}", path.display())]
+    BadWav { path: PathBuf, reason: String },
+
+    /// A recording in which no call was heard.
+    #[error("nothing heard in {}: no call recognised, nothing thrown", path.display())]
+    NothingHeard { path: PathBuf },
+
+    /// A recording heard, that names no cup.
+    #[error("\"{text}\" heard in {} names no cup of the rack; nothing thrown", path.display())]
+    HeardNoCup { path: PathBuf, text: String },
+
     /// A cup the throw cannot reach within the joint speed limits: it needs
     /// `needed` m/s at release where the limits give at most `available`.
     #[error(

@@ -2,7 +2,8 @@
 //!
 //! The stages, one folder each, data flowing one way
 //! (world → sensors → brain → actuators → world):
-//! - [`mujoco`]: the FFI layer (the only place `unsafe` lives);
+//! - [`mujoco`]: the FFI layer (with [`speech`]'s decoder, the only place
+//!   `unsafe` lives);
 //! - [`plant`]: a beer-pong model as MuJoCo runs it (named elements, the
 //!   hand's grip mechanics); the world's truth is one, the brain's own
 //!   nominal copy another;
@@ -12,6 +13,7 @@
 //!   [`io::Body`] a brain drives;
 //! - [`brain`]: perception, calibration, kinematics, control, planning;
 //! - [`harness`]: episodes, sweeps, reports, video;
+//! - [`speech`]: called shots by voice (PocketSphinx, offline);
 //! - [`cli`]: one function per subcommand.
 
 #![deny(unsafe_code)]
@@ -25,6 +27,7 @@ pub mod layout;
 #[allow(unsafe_code)]
 pub mod mujoco;
 pub mod plant;
+pub mod speech;
 pub mod world;
 
 pub use error::{Error, Result};

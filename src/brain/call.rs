@@ -94,14 +94,17 @@ pub fn parse_call(text: &str, names: &[String], count: usize) -> Result<usize> {
     }
     cups.sort_unstable();
     cups.dedup();
+    // Any word left over is not understood, even beside a name: "back
+    // centre left" in a six-rack is no cup, not the back centre.
+    let unknown: Vec<String> = (0..w.len())
+        .filter(|&i| !used[i] && !filler(i))
+        .map(|i| w[i].clone())
+        .collect();
     match cups[..] {
-        [cup] => Ok(cup),
-        [] => Err(Error::CallNotUnderstood {
+        [cup] if unknown.is_empty() => Ok(cup),
+        [] | [_] => Err(Error::CallNotUnderstood {
             text: text.to_owned(),
-            unknown: (0..w.len())
-                .filter(|&i| !used[i] && !filler(i))
-                .map(|i| w[i].clone())
-                .collect(),
+            unknown,
             names: names.to_vec(),
             count,
         }),

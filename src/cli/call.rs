@@ -1,11 +1,14 @@
-//! `--target`, `--call` (and `--voice`) of `play` and `game`: the cup to
-//! throw at, by number, by name or in a sentence, read against the rack the
-//! robot is told (its names: [`crate::brain::names`]).
+//! `--target`, `--call` and `--voice` of `play` and `game`: the cup to
+//! throw at, by number, by name, in a sentence or spoken in a WAV file,
+//! read against the rack the robot is told (its names:
+//! [`crate::brain::names`]); and `listen`.
 
-use super::args::{Usage, check_target};
+use super::args::{JsonArg, LayoutArg, Usage, check_target};
 use crate::brain::{call, names};
 use crate::layout::Layout;
+use crate::speech::{Heard, Listener};
 use clap::Args;
+use std::path::{Path, PathBuf};
 
 #[derive(Debug, Args)]
 pub struct CallArg {
@@ -16,8 +19,17 @@ pub struct CallArg {
     pub target: Vec<String>,
     /// The shot called in a sentence ("hit the back left cup", "go for the
     /// front one"). In a game, repeat it to call the first throws.
-    #[arg(long, value_name = "TEXT", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "TEXT",
+        allow_hyphen_values = true,
+        conflicts_with = "voice"
+    )]
     pub call: Vec<String>,
+    /// The shot called aloud, in a WAV file (any rate), recognised offline
+    /// (PocketSphinx). Nothing heard, or no cup named: an error, no throw.
+    #[arg(long, value_name = "FILE.wav", conflicts_with = "target")]
+    pub voice: Vec<PathBuf>,
 }
 
 impl CallArg {
@@ -30,7 +42,16 @@ impl CallArg {
         for c in &self.call {
             called(c, layout)?;
         }
-        Ok(self.target.iter().chain(&self.call).cloned().collect())
+        let mut calls: Vec<String> = self.target.iter().chain(&self.call).cloned().collect();
+        if !self.voice.is_empty() {
+            let mut listener = Listener::new(layout)?;
+            for path in &self.voice {
+                let heard = heard(&mut listener, path, layout)?;
+                log::info!("heard \"{}\" in {}", heard.text, path.display());
+                calls.push(heard.text);
+            }
+        }
+        Ok(calls)
     }
 
     /// The one cup called for a single throw, if any.
@@ -57,6 +78,43 @@ pub fn rack_names(layout: Layout) -> Vec<String> {
 pub fn called(text: &str, layout: Layout) -> anyhow::Result<usize> {
     let names = rack_names(layout);
     call::parse_call(text, &names, layout.cup_count()).map_err(|e| Usage(e.to_string()).into())
+}
+
+/// What `path` calls in `layout`'s rack: an error where nothing was heard
+/// or what was heard names no cup.
+fn heard(listener: &mut Listener, path: &Path, layout: Layout) -> anyhow::Result<Heard> {
+    let heard = listener.listen(path, &rack_names(layout), layout.cup_count())?;
+    if heard.cup.is_none() {
+        let (path, text) = (path.to_owned(), heard.text);
+        return Err(crate::Error::HeardNoCup { path, text }.into());
+    }
+    Ok(heard)
+}
+
+/// `listen`.
+#[derive(Debug, Args)]
+pub struct ListenArgs {
+    /// The WAV file (any rate, mono or not).
+    file: PathBuf,
+    /// The rack whose names the call is read against.
+    #[command(flatten)]
+    layout: LayoutArg,
+    #[command(flatten)]
+    output: JsonArg,
+}
+
+/// Prints what was heard in a WAV file and the cup it names (null: none);
+/// nothing heard at all is an error.
+pub fn listen(a: ListenArgs) -> anyhow::Result<()> {
+    let layout = a.layout.get();
+    let heard = Listener::new(layout)?.listen(&a.file, &rack_names(layout), layout.cup_count())?;
+    a.output.print(&heard, || {
+        let cup = heard.cup.map_or("no cup".to_owned(), |k| format!("cup {k}"));
+        format!(
+            "heard \"{}\" ({cup}), confidence {:.2}\n",
+            heard.text, heard.confidence
+        )
+    })
 }
 
 /// A `--target`: a whole number within the rack, or a cup's name.

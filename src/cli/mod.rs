@@ -55,6 +55,9 @@ enum Command {
     Detect(vision::DetectArgs),
     /// Detect a ball, reach it, grasp it, lift it.
     Pick(pick::PickArgs),
+    /// What a call spoken in a WAV file says: the words heard, the cup
+    /// they name, the confidence (offline, PocketSphinx).
+    Listen(call::ListenArgs),
     /// One full episode: detect, pick, throw into a cup, score.
     Play(play::PlayArgs),
     /// A whole game: find the cups, pick, throw, watch, learn, until the rack is cleared or the throws are spent.
@@ -125,6 +128,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Render(a) => vision::render(a),
         Command::Detect(a) => vision::detect(a),
         Command::Pick(a) => pick::pick(a),
+        Command::Listen(a) => call::listen(a),
         Command::Play(a) => play::play(a),
         Command::Game(a) => game::game(a),
         Command::Sweep(a) => sweep::sweep(a),
