@@ -500,3 +500,35 @@ fn cli_detect_prints_the_documented_json() {
     assert!(v["render_ms"].as_f64().unwrap() > 0.0 && v["detect_ms"].as_f64().unwrap() > 0.0);
     assert!(image::open(&ann).is_ok());
 }
+
+#[test]
+fn a_ball_near_the_edge_of_a_narrow_table_is_found_when_the_table_is_known() {
+    // The ball boy puts balls up to 3 cm from the long edges; on the
+    // 0.61 m regulation table the outer ring of the occlusion check then
+    // reaches the floor beyond the edge.
+    use beerpong::layout::{Layout, Rack, Table};
+    let layout = Layout::new(Table::Regulation, Rack::Ten);
+    let mut scene = Scene::load_layout(BallKind::Seed, layout).unwrap();
+    placement::set_up(&mut scene, 1, &PlacementConfig::default()).unwrap();
+    let edge = Vector3::new(0.1744, 0.2646, 0.025);
+    scene.place_ball(1, edge).unwrap();
+    scene.place_ball(0, Vector3::new(0.35, -0.01, 0.025)).unwrap();
+    let mut renderer = Renderer::new(scene.sim.model()).unwrap();
+    let frame = capture(&scene, &mut renderer, 640, 480);
+    let z = table_top_z(&scene);
+    let near_edge = |d: &beerpong::brain::vision::Detections| {
+        d.balls
+            .iter()
+            .any(|b| (Vector3::from(b.position) - edge).norm() < 2e-3)
+    };
+    let unknown = perception::locate(&frame, BallKind::Seed, z, &DetectorConfig::default());
+    assert!(!near_edge(&unknown), "{:?}", unknown.balls);
+    let t = Table::Regulation.spec();
+    let cfg = DetectorConfig {
+        table_top: Some([t.near_end, t.far_end(), -0.5 * t.width, 0.5 * t.width]),
+        ..DetectorConfig::default()
+    };
+    let known = perception::locate(&frame, BallKind::Seed, z, &cfg);
+    assert!(near_edge(&known), "{:?} {:?}", known.balls, known.rejected);
+    assert_eq!(known.balls.len(), 2);
+}

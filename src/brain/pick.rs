@@ -116,7 +116,14 @@ pub fn reach_and_close(
     knowledge: &Knowledge,
     cfg: &PickConfig,
 ) -> Result<(PickPlan, Vec<Vector3<f64>>)> {
-    let dets = perception::locate(frame, knowledge.ball, knowledge.table_top_z, &cfg.detector);
+    // The table it was told it stands at: beyond its edges is floor.
+    let table = knowledge.layout.table.spec();
+    let half = 0.5 * table.width;
+    let detector = DetectorConfig {
+        table_top: Some([table.near_end, table.far_end(), -half, half]),
+        ..cfg.detector.clone()
+    };
+    let dets = perception::locate(frame, knowledge.ball, knowledge.table_top_z, &detector);
     let detected: Vec<Vector3<f64>> = dets.balls.iter().map(|d| Vector3::from(d.position)).collect();
     let plan = plan_pick(&detected, cfg)?;
     // Act.

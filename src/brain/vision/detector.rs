@@ -34,6 +34,11 @@ pub struct DetectorConfig {
     /// ball also crosses these rings, so a partly hidden ball is reported as
     /// not found instead of being located from the visible part.
     pub min_clear_surround: f64,
+    /// The table top's extent, `[x_min, x_max, y_min, y_max]` (m), where
+    /// known: ring points beyond it see the floor past the table's edge,
+    /// which hides nothing, and are not counted (a ball the ball boy put
+    /// 3 cm from the edge of a narrow table is otherwise "occluded").
+    pub table_top: Option<[f64; 4]>,
     /// Spacing of the search grid in pixels: blobs narrower than this may be
     /// missed (a ball is at least 6 px across at 320 x 240).
     pub search_stride: u32,
@@ -56,6 +61,7 @@ impl Default for DetectorConfig {
                 upper: [95, 255, 255],
             },
             min_clear_surround: 0.95,
+            table_top: None,
             search_stride: 2,
         }
     }
@@ -158,13 +164,13 @@ fn judge(
     if ratio > cfg.expected_area_ratio.1 {
         return Err(Rejection::Area);
     }
-    if clear_surround(
-        img,
-        blob.centroid,
-        camera.sphere_area(&p, radius),
-        &cfg.background,
-    ) < cfg.min_clear_surround
-    {
+    let surround = Surround {
+        area: camera.sphere_area(&p, radius),
+        camera,
+        table_z,
+        cfg,
+    };
+    if surround.clear_share(img, blob.centroid) < cfg.min_clear_surround {
         return Err(Rejection::Occluded);
     }
     Ok(Detection {
@@ -174,26 +180,59 @@ fn judge(
     })
 }
 
-/// Share of background-coloured pixels on two rings around `centre`.
-fn clear_surround(img: &RgbImage, centre: [f64; 2], area: f64, background: &HsvRange) -> f64 {
-    let r = (area / std::f64::consts::PI).sqrt();
-    let (mut clear, mut total) = (0u32, 0u32);
-    for factor in [1.35, 1.7] {
-        let n = 48;
-        for k in 0..n {
-            let a = k as f64 / n as f64 * std::f64::consts::TAU;
-            let (x, y) = (centre[0] + factor * r * a.cos(), centre[1] + factor * r * a.sin());
-            total += 1;
-            if x < 0.0 || y < 0.0 || x >= img.width() as f64 || y >= img.height() as f64 {
-                continue;
-            }
-            let p = img.get_pixel(x as u32, y as u32);
-            if background.contains(super::hsv::rgb_to_hsv(p[0], p[1], p[2])) {
-                clear += 1;
+/// The rings around a ball's silhouette that must show the table.
+struct Surround<'a> {
+    /// The whole ball's silhouette area (px).
+    area: f64,
+    camera: &'a PinholeCamera,
+    table_z: f64,
+    cfg: &'a DetectorConfig,
+}
+
+impl Surround<'_> {
+    /// Share of background-coloured pixels on two rings around `centre`,
+    /// of those that lie on the table top (all, where its extent is not
+    /// known).
+    fn clear_share(&self, img: &RgbImage, centre: [f64; 2]) -> f64 {
+        let r = (self.area / std::f64::consts::PI).sqrt();
+        let (mut clear, mut total) = (0u32, 0u32);
+        for factor in [1.35, 1.7] {
+            let n = 48;
+            for k in 0..n {
+                let a = k as f64 / n as f64 * std::f64::consts::TAU;
+                let (x, y) = (centre[0] + factor * r * a.cos(), centre[1] + factor * r * a.sin());
+                if !self.on_table([x, y]) {
+                    continue;
+                }
+                total += 1;
+                if x < 0.0 || y < 0.0 || x >= img.width() as f64 || y >= img.height() as f64 {
+                    continue;
+                }
+                let p = img.get_pixel(x as u32, y as u32);
+                if self
+                    .cfg
+                    .background
+                    .contains(super::hsv::rgb_to_hsv(p[0], p[1], p[2]))
+                {
+                    clear += 1;
+                }
             }
         }
+        if total == 0 {
+            return 0.0;
+        }
+        clear as f64 / total as f64
     }
-    clear as f64 / total as f64
+
+    /// Whether pixel `uv` images a point of the table top.
+    fn on_table(&self, uv: [f64; 2]) -> bool {
+        let Some([x0, x1, y0, y1]) = self.cfg.table_top else {
+            return true;
+        };
+        self.camera
+            .back_project(uv, self.table_z)
+            .is_some_and(|p| (x0..=x1).contains(&p.x) && (y0..=y1).contains(&p.y))
+    }
 }
 
 /// Draws a red circle around each detected ball (as in the seed's Figure 3).
