@@ -17,6 +17,19 @@ const SPEEDS: [u32; 2] = [130, 170];
 
 /// `text` spoken into `path` by espeak-ng; a missing espeak-ng fails the
 /// test (CI installs it: `.ci/setup`).
+/// Writes `samples` zero samples as a 16-bit WAV of `channels` at `rate` Hz.
+fn write_silence(path: &Path, channels: u16, rate: u32, samples: usize) {
+    let spec = hound::WavSpec {
+        channels,
+        sample_rate: rate,
+        bits_per_sample: 16,
+        sample_format: hound::SampleFormat::Int,
+    };
+    let mut w = hound::WavWriter::create(path, spec).unwrap();
+    (0..samples).for_each(|_| w.write_sample(0i16).unwrap());
+    w.finalize().unwrap();
+}
+
 fn speak(text: &str, voice: &str, speed: u32, path: &Path) {
     let status = Command::new("espeak-ng")
         .args([
@@ -118,17 +131,7 @@ fn every_cup_name_spoken_is_recognised_and_noise_gives_no_wrong_cup() {
 fn nothing_heard_and_bad_files_are_errors() {
     let dir = tempfile::tempdir().unwrap();
     let silence = dir.path().join("silence.wav");
-    let spec = hound::WavSpec {
-        channels: 1,
-        sample_rate: 8000,
-        bits_per_sample: 16,
-        sample_format: hound::SampleFormat::Int,
-    };
-    let mut w = hound::WavWriter::create(&silence, spec).unwrap();
-    for _ in 0..8000 {
-        w.write_sample(0i16).unwrap();
-    }
-    w.finalize().unwrap();
+    write_silence(&silence, 1, 8000, 8000);
     let mut listener = Listener::new(Layout::default()).unwrap();
     assert!(matches!(
         listener.words(&silence),
@@ -164,15 +167,7 @@ fn listen_prints_what_it_heard_and_a_voice_call_naming_no_cup_throws_nothing() {
     );
     // Silence: an error at once, before any simulation.
     let silent = dir.path().join("silent.wav");
-    let spec = hound::WavSpec {
-        channels: 2,
-        sample_rate: 44_100,
-        bits_per_sample: 16,
-        sample_format: hound::SampleFormat::Int,
-    };
-    let mut w = hound::WavWriter::create(&silent, spec).unwrap();
-    (0..44_100).for_each(|_| w.write_sample(0i16).unwrap());
-    w.finalize().unwrap();
+    write_silence(&silent, 2, 44_100, 44_100);
     for args in [vec!["play", "--voice"], vec!["game", "--voice"]] {
         let out = Command::new(env!("CARGO_BIN_EXE_beerpong"))
             .args(args.iter().copied().chain([silent.to_str().unwrap()]))
