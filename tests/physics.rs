@@ -261,3 +261,44 @@ fn free_flight_matches_an_independent_integration_of_the_drag_law() {
         assert!((vacuum - s.pos).norm() > 5e-3, "{kind:?}");
     }
 }
+
+/// A scene steps with Euler while every ball is held or lies still, and
+/// with its model's RK4 while one is loose (`plant::stepping`); a loose
+/// ball's flight is as exact as under RK4 throughout.
+#[test]
+fn the_integrator_is_rk4_only_while_a_ball_is_loose() {
+    use beerpong::io::Command;
+    use beerpong::mujoco::Integrator;
+    use beerpong::plant::stepping::Stepping;
+    let mut scene = Scene::load(BallKind::Seed).unwrap();
+    let hold = Command::hold(scene.joints().fingers);
+    let placement = beerpong::world::placement::PlacementConfig::default();
+    beerpong::world::placement::set_up(&mut scene, 0, &placement).unwrap();
+    // The balls settle into their contacts with the table.
+    for _ in 0..300 {
+        scene.step_under(&hold).unwrap();
+    }
+    assert!(!scene.any_ball_loose());
+    scene.step_under(&hold).unwrap();
+    assert_eq!(scene.sim.model().integrator(), Integrator::Euler);
+    // Thrown: the next steps are RK4, and the flight is the model's.
+    let p0 = Vector3::new(0.3, 0.0, 1.2);
+    let v0 = Vector3::new(1.0, 0.2, 1.5);
+    scene.place_ball(0, p0).unwrap();
+    scene.set_ball_velocity(0, v0);
+    scene.sim.forward().unwrap();
+    let mut reference = Scene::load(BallKind::Seed).unwrap();
+    reference.stepping = Stepping::Model;
+    reference.sim.qpos_mut().copy_from_slice(scene.sim.qpos());
+    reference.sim.qvel_mut().copy_from_slice(scene.sim.qvel());
+    reference.sim.forward().unwrap();
+    for _ in 0..300 {
+        scene.step_under(&hold).unwrap();
+        reference.step_under(&hold).unwrap();
+        assert_eq!(scene.sim.model().integrator(), Integrator::RK4);
+    }
+    let off = (scene.true_ball_position(0) - reference.true_ball_position(0)).norm();
+    // The arm under Euler does not touch the ball: the flights agree to
+    // rounding (measured: 0).
+    assert!(off < 1e-9, "flight under switched stepping off by {off:e} m");
+}

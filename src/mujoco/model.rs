@@ -591,6 +591,19 @@ impl Model {
         Ok(())
     }
 
+    /// Sets only the integrator (a step may choose it: see
+    /// `plant::stepping`); cheaper than [`Self::set_options`].
+    pub fn set_integrator(&mut self, integrator: Integrator) {
+        // SAFETY: live model owned by `self`; `&mut self` makes the write
+        // exclusive, and one plain number changes.
+        unsafe { self.raw.as_mut().opt.integrator = integrator.to_raw() };
+    }
+
+    /// The integrator the next step uses.
+    pub fn integrator(&self) -> Integrator {
+        Integrator::from_raw(self.raw().opt.integrator).unwrap_or(Integrator::Euler)
+    }
+
     /// Integration timestep in seconds.
     pub fn timestep(&self) -> f64 {
         self.raw().opt.timestep

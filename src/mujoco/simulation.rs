@@ -1,7 +1,7 @@
 //! A model together with its simulation state (`mjData*`).
 
 use super::ids::{BodyId, CameraId, EqualityId, GeomId, JointId, SiteId};
-use super::model::{EqualityKind, Model, Options};
+use super::model::{EqualityKind, Integrator, Model, Options};
 use super::{check, raw_slice, raw_slice_mut, sys};
 use crate::error::{Error, Result};
 use nalgebra::{Isometry3, Matrix3, Matrix3xX, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3};
@@ -264,6 +264,11 @@ impl Simulation {
     /// after checking them; see [`Options`] for which fields and why.
     pub fn set_options(&mut self, options: &Options) -> Result<()> {
         self.model.set_options(options)
+    }
+
+    /// Chooses the integrator of the next steps.
+    pub fn set_integrator(&mut self, integrator: Integrator) {
+        self.model.set_integrator(integrator)
     }
 
     /// The model, for value changes that keep every size (the world's

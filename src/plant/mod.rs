@@ -4,6 +4,7 @@
 pub mod equipment;
 pub mod gripper;
 pub mod mjcf;
+pub mod stepping;
 
 use crate::error::{Error, Result};
 use crate::mujoco::{ActuatorId, BodyId, CameraId, EqualityId, GeomId, JointId, Model, Simulation, SiteId};
@@ -161,6 +162,12 @@ pub struct Scene {
     pub nominal: crate::world::uncertainty::Nominal,
     /// The table and rack the scene was assembled for.
     pub layout: crate::layout::Layout,
+    /// How each step chooses its integrator.
+    pub stepping: stepping::Stepping,
+    /// The model's own integrator, which a loose ball flies under.
+    accurate_integrator: crate::mujoco::Integrator,
+    /// Which balls are loose.
+    looseness: [stepping::Looseness; NUM_BALLS],
 }
 
 /// The world's model for a ball and a layout, assembled from the scene tree
@@ -198,6 +205,7 @@ impl Scene {
         let sim = Simulation::new(model)?;
         let ids = SceneIds::lookup(sim.model())?;
         let nominal = crate::world::uncertainty::Nominal::of(sim.model(), &ids);
+        let accurate_integrator = sim.model().integrator();
         Ok(Scene {
             sim,
             ids,
@@ -207,6 +215,9 @@ impl Scene {
             drawn: None,
             nominal,
             layout: Default::default(),
+            stepping: Default::default(),
+            accurate_integrator,
+            looseness: Default::default(),
         })
     }
 
@@ -215,6 +226,7 @@ impl Scene {
     pub fn reset(&mut self) -> Result<()> {
         self.sim.weld_release(self.ids.grasp)?;
         self.gripper.reset();
+        self.looseness = Default::default();
         for ball in self.ids.balls {
             let (t, a) = BALL_FREE_MASK;
             self.sim.set_geom_collision(ball.geom, t, a)?;
@@ -274,6 +286,7 @@ impl Scene {
         self.sim.weld_release(self.ids.grasp)?;
         let (t, a) = BALL_FREE_MASK;
         self.sim.set_geom_collision(ball.geom, t, a)?;
+        self.looseness[i] = stepping::Looseness::LOOSE;
         Ok(())
     }
 
@@ -310,6 +323,8 @@ impl Scene {
         q[qa..qa + 3].copy_from_slice(pos.as_slice());
         q[qa + 3..qa + 7].copy_from_slice(&[1.0, 0.0, 0.0, 0.0]);
         self.sim.qvel_mut()[da..da + 6].fill(0.0);
+        // It may settle or fall: loose until seen still.
+        self.looseness[i] = stepping::Looseness::LOOSE;
         self.sim.forward()
     }
 
@@ -321,8 +336,25 @@ impl Scene {
         self.sim.body_quat(self.ids.balls[i].body) * local
     }
 
-    /// Sets ball `i`'s linear velocity (world set-up and tests).
+    /// Whether any ball is loose ([`stepping::Looseness`]).
+    pub fn any_ball_loose(&self) -> bool {
+        let held = self.held_ball();
+        (0..NUM_BALLS).any(|i| self.looseness[i].is_loose(held == Some(i)))
+    }
+
+    /// Ball `i`'s speed for the integrator choice.
+    fn ball_speed(&self, i: usize) -> f64 {
+        let da = self.sim.model().joint_dof_adr(self.ids.balls[i].joint);
+        let qvel = &self.sim.qvel()[da..da + 6];
+        let v = nalgebra::Vector3::from_column_slice(&qvel[..3]);
+        let w = nalgebra::Vector3::from_column_slice(&qvel[3..]);
+        stepping::ball_speed(v, w, self.ball_kind.radius())
+    }
+
+    /// Sets ball `i`'s linear velocity (world set-up and tests): it is
+    /// loose.
     pub fn set_ball_velocity(&mut self, i: usize, v: nalgebra::Vector3<f64>) {
+        self.looseness[i] = stepping::Looseness::LOOSE;
         let da = self.sim.model().joint_dof_adr(self.ids.balls[i].joint);
         self.sim.qvel_mut()[da..da + 3].copy_from_slice(v.as_slice());
     }
@@ -415,7 +447,14 @@ impl Scene {
     /// weld made or broken from what the fingers do).
     pub fn step_under(&mut self, command: &crate::io::Command) -> Result<()> {
         self.actuate(command)?;
+        let integrator = stepping::integrator(self.stepping, self.accurate_integrator, self.any_ball_loose());
+        self.sim.set_integrator(integrator);
         self.sim.step()?;
+        let held = self.held_ball();
+        for i in 0..NUM_BALLS {
+            let speed = self.ball_speed(i);
+            self.looseness[i].update(held == Some(i), speed);
+        }
         let fingers = self.joints().fingers;
         gripper::Gripper::after_step(self, &command.fingers, &fingers)
     }

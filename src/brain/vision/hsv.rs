@@ -4,6 +4,7 @@
 //! `cv2.inRange`.
 
 use image::{GrayImage, RgbImage};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 const SHIFT: u32 = 12;
 const HALF: i32 = 1 << (SHIFT - 1);
@@ -89,27 +90,29 @@ impl HsvRange {
 }
 
 /// An exact lookup table for one [`HsvRange`]: one bit per 24-bit RGB
-/// colour (2 MiB), built once per range and process (about 50 ms) and then
-/// shared, so classifying a pixel costs one memory read.
+/// colour (2 MiB), filled 64 colours at a time the first time one of them
+/// is looked up, and shared by every thread of the process. A frame holds a
+/// few thousand distinct colours, so a process computes the HSV of a few
+/// hundred thousand colours, not all 16.7 million (which took 50–65 ms a
+/// range, a tenth of an episode's CPU); classifying a pixel costs two
+/// memory reads.
 pub struct ColourTable {
-    bits: Vec<u64>,
+    range: HsvRange,
+    /// Bit `i` of word `i >> 6`: whether colour `i` (`r << 16 | g << 8 | b`)
+    /// is in the range, once its word is filled.
+    bits: Vec<AtomicU64>,
+    /// Bit `w` of word `w >> 6`: whether word `w` of `bits` is filled.
+    filled: Vec<AtomicU64>,
 }
 
 impl ColourTable {
-    fn build(range: &HsvRange) -> ColourTable {
-        let mut bits = vec![0u64; 1 << 18];
-        for r in 0..=255u8 {
-            for g in 0..=255u8 {
-                let base = (r as usize) << 16 | (g as usize) << 8;
-                for b in 0..=255u8 {
-                    if range.contains_rgb(r, g, b) {
-                        let i = base | b as usize;
-                        bits[i >> 6] |= 1 << (i & 63);
-                    }
-                }
-            }
+    fn new(range: &HsvRange) -> ColourTable {
+        let zeros = |n: usize| (0..n).map(|_| AtomicU64::new(0)).collect();
+        ColourTable {
+            range: *range,
+            bits: zeros(1 << 18),
+            filled: zeros(1 << 12),
         }
-        ColourTable { bits }
     }
 
     /// The shared table for `range`.
@@ -120,7 +123,7 @@ impl ColourTable {
         if let Some((_, t)) = tables.iter().find(|(r, _)| r == range) {
             return t.clone();
         }
-        let t = Arc::new(ColourTable::build(range));
+        let t = Arc::new(ColourTable::new(range));
         tables.push((*range, t.clone()));
         t
     }
@@ -128,7 +131,28 @@ impl ColourTable {
     #[inline]
     pub fn contains(&self, r: u8, g: u8, b: u8) -> bool {
         let i = (r as usize) << 16 | (g as usize) << 8 | b as usize;
-        self.bits[i >> 6] >> (i & 63) & 1 != 0
+        let w = i >> 6;
+        // Acquire pairs with `fill`'s release: a word seen filled is read
+        // as it was filled.
+        let word = if self.filled[w >> 6].load(Ordering::Acquire) >> (w & 63) & 1 != 0 {
+            self.bits[w].load(Ordering::Relaxed)
+        } else {
+            self.fill(w)
+        };
+        word >> (i & 63) & 1 != 0
+    }
+
+    /// Computes word `w` (the 64 colours `w << 6 ..`), stores it and marks
+    /// it filled. Two threads that fill the same word store the same bits.
+    #[cold]
+    fn fill(&self, w: usize) -> u64 {
+        let (r, g, b0) = ((w >> 10) as u8, (w >> 2) as u8, ((w & 3) << 6) as u8);
+        let word = (0..64u8).fold(0u64, |word, k| {
+            word | (self.range.contains_rgb(r, g, b0 + k) as u64) << k
+        });
+        self.bits[w].store(word, Ordering::Relaxed);
+        self.filled[w >> 6].fetch_or(1 << (w & 63), Ordering::Release);
+        word
     }
 }
 

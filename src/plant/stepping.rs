@@ -1,0 +1,152 @@
+//! Which integrator a step uses. RK4 at 1 ms follows a ball's flight to
+//! 1e-9 m of an independent integration (`tests/physics.rs`), and
+//! semi-implicit Euler, MuJoCo's default, drops it by ½·g·dt·t (3.4 mm over
+//! a 0.7 s flight); but Euler costs a quarter of RK4 (one force evaluation
+//! a step, not four; `mujoco-testspeed`: 3.5–4× the steps a second). A ball
+//! that is held, or lies still, moves only with the arm or not at all, and
+//! the arm's servos and contacts are what Euler is made for. So a scene
+//! steps with its model's integrator while any ball is loose (let go,
+//! flying, bouncing, settling), and with Euler otherwise.
+//!
+//! Whether a ball is loose follows events, not a speed threshold alone: a
+//! ball let go, placed or given a velocity is loose until it has lain
+//! still for [`STILL_STEPS`] steps; then it rests until it is let go or
+//! placed again, or something knocks it faster than [`KNOCKED_SPEED`]. The
+//! fingers closing on a resting ball push it at millimetres a second, and a
+//! threshold there would switch integrators on a whim of the contact (a
+//! world-only change of the air would then change the grasp's tick).
+
+use crate::mujoco::Integrator;
+use nalgebra::Vector3;
+
+/// How a [`super::Scene`] chooses its integrator each step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Stepping {
+    /// The model's integrator while a ball is loose, Euler otherwise.
+    #[default]
+    LooseBallsOnly,
+    /// The model's integrator on every step (the reference the switching
+    /// is measured against).
+    Model,
+}
+
+/// A ball slower than this (m/s, at its centre and at its surface from
+/// the spin) is still: a resting ping-pong ball's contact jitter reaches
+/// 4 mm/s (measured, under either integrator; the seed ball's is 1e-15),
+/// and gravity alone changes a ball's speed by 1 cm/s a step.
+pub const STILL_SPEED: f64 = 1e-2;
+
+/// Steps a loose ball must be still before it rests (50 ms: a bounce's
+/// apex is still for a step or two, never for this long).
+pub const STILL_STEPS: u32 = 50;
+
+/// A resting ball moving faster than this (m/s) has been knocked loose
+/// (by the arm, or by a failed grasp's swing); closing fingers move it at
+/// millimetres a second.
+pub const KNOCKED_SPEED: f64 = 0.5;
+
+/// One ball's state as the integrator choice sees it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Looseness {
+    loose: bool,
+    still_steps: u32,
+}
+
+impl Default for Looseness {
+    /// Loose: a ball no one has watched come to rest.
+    fn default() -> Looseness {
+        Looseness::LOOSE
+    }
+}
+
+impl Looseness {
+    /// Let go, placed or thrown: loose until it has been still a while.
+    pub const LOOSE: Looseness = Looseness {
+        loose: true,
+        still_steps: 0,
+    };
+
+    /// Whether the ball is loose; a held ball never is.
+    pub fn is_loose(&self, held: bool) -> bool {
+        self.loose && !held
+    }
+
+    /// After a step in which the ball moved at `speed` (m/s, centre plus
+    /// surface from the spin).
+    pub fn update(&mut self, held: bool, speed: f64) {
+        if held {
+            *self = Looseness::LOOSE;
+        } else if !self.loose {
+            self.loose = speed > KNOCKED_SPEED;
+        } else if speed < STILL_SPEED {
+            self.still_steps += 1;
+            self.loose = self.still_steps < STILL_STEPS;
+        } else {
+            self.still_steps = 0;
+        }
+    }
+}
+
+/// A ball's speed for [`Looseness::update`]: its centre's plus its
+/// surface's from the spin.
+pub fn ball_speed(velocity: Vector3<f64>, spin: Vector3<f64>, radius: f64) -> f64 {
+    velocity.norm() + spin.norm() * radius
+}
+
+/// The integrator for a step: `accurate` (the model's) while a ball is
+/// loose, Euler otherwise.
+pub fn integrator(stepping: Stepping, accurate: Integrator, any_loose: bool) -> Integrator {
+    match stepping {
+        Stepping::Model => accurate,
+        Stepping::LooseBallsOnly if any_loose => accurate,
+        Stepping::LooseBallsOnly => Integrator::Euler,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn after(mut l: Looseness, held: bool, speeds: &[f64]) -> Looseness {
+        speeds.iter().for_each(|&s| l.update(held, s));
+        l
+    }
+
+    #[test]
+    fn a_ball_rests_after_lying_still_and_not_before() {
+        let still = vec![0.0; STILL_STEPS as usize];
+        assert!(!after(Looseness::LOOSE, false, &still).is_loose(false));
+        let almost = &still[1..];
+        assert!(after(Looseness::LOOSE, false, almost).is_loose(false));
+        // A bounce's apex (still for a step) does not reset the flight.
+        let mut bounce = vec![3.0; 10];
+        bounce.extend([0.0, 0.0, 2.0]);
+        assert!(after(Looseness::LOOSE, false, &bounce).is_loose(false));
+    }
+
+    #[test]
+    fn a_resting_ball_pushed_slowly_rests_and_knocked_hard_is_loose() {
+        let resting = after(Looseness::LOOSE, false, &vec![0.0; STILL_STEPS as usize]);
+        assert!(!after(resting, false, &[0.01, 0.05, 0.2]).is_loose(false));
+        assert!(after(resting, false, &[0.01, 0.8]).is_loose(false));
+    }
+
+    #[test]
+    fn a_held_ball_is_not_loose_and_is_loose_once_let_go() {
+        let resting = after(Looseness::LOOSE, false, &vec![0.0; STILL_STEPS as usize]);
+        let held = after(resting, true, &[0.0; 3]);
+        assert!(!held.is_loose(true));
+        assert!(held.is_loose(false));
+    }
+
+    #[test]
+    fn the_model_s_integrator_runs_while_a_ball_is_loose() {
+        let rk4 = Integrator::RK4;
+        assert_eq!(integrator(Stepping::LooseBallsOnly, rk4, true), rk4);
+        assert_eq!(
+            integrator(Stepping::LooseBallsOnly, rk4, false),
+            Integrator::Euler
+        );
+        assert_eq!(integrator(Stepping::Model, rk4, false), rk4);
+    }
+}
