@@ -3,6 +3,7 @@
 //! [`Body`] so that the same executive code drives it as drives the real one.
 //! Loaded once per brain and reset for every rollout.
 
+use crate::brain::ballistics::BallState;
 use crate::brain::knowledge;
 use crate::error::{Error, Result};
 use crate::io::{Body, Command, Observation, Window};
@@ -171,21 +172,72 @@ impl Twin {
     }
 
     /// Runs until the imagined ball descends through `rim_z` (arm holding
-    /// under `hold`); where it does, or None within `max_time`.
+    /// under `hold`); where it does, or None within `max_time`. Once the
+    /// ball is let go and beyond the fingers' reach, nothing but the air
+    /// acts on it, so the rest of its flight is the flight model's (which
+    /// is the model's own RK4 flight to 1e-9 m, `tests/physics.rs`) and the
+    /// arm is no longer stepped: a quarter of a rollout's steps saved.
     pub fn fly_to(&mut self, rim_z: f64, max_time: f64, hold: &Command) -> Result<Option<Vector3<f64>>> {
         let mut prev = self.ball_position();
-        for _ in 0..(max_time / self.period()) as usize {
+        let steps = (max_time / self.period()) as usize;
+        for k in 0..steps {
+            if self.ball_clear_of_hand() {
+                return Ok(self.fly_free_to(rim_z, steps - k));
+            }
             self.send(hold)?;
             self.scene.sim.forward()?;
             let p = self.ball_position();
             if prev.z >= rim_z && p.z < rim_z {
-                let f = (prev.z - rim_z) / (prev.z - p.z);
-                return Ok(Some(prev + (p - prev) * f));
+                return Ok(Some(crossing(prev, p, rim_z)));
             }
             prev = p;
         }
         Ok(None)
     }
+
+    /// Whether the imagined ball is let go and out of the hand's reach.
+    fn ball_clear_of_hand(&self) -> bool {
+        let s = &self.scene;
+        let grip = s.sim.site_pose(s.ids.grip).translation.vector;
+        s.held_ball().is_none() && (self.ball_position() - grip).norm() > HAND_CLEARANCE
+    }
+
+    /// The free flight from the imagined ball's state now, by the flight
+    /// model, for at most `steps` ticks, traced as the steps would be.
+    fn fly_free_to(&mut self, rim_z: f64, steps: usize) -> Option<Vector3<f64>> {
+        let (model, dt) = (self.scene.flight_model(), self.period());
+        let mut s = BallState {
+            pos: self.ball_position(),
+            vel: self.scene.ball_velocity(0),
+            omega: self.scene.ball_spin(0),
+        };
+        let mut time = self.scene.sim.time();
+        for _ in 0..steps {
+            let next = model.step(&s, dt);
+            time += dt;
+            self.trace.push(Tick {
+                time,
+                pos: next.pos,
+                spin: next.omega,
+                held: false,
+            });
+            if s.pos.z >= rim_z && next.pos.z < rim_z {
+                return Some(crossing(s.pos, next.pos, rim_z));
+            }
+            s = next;
+        }
+        None
+    }
+}
+
+/// A ball centre farther than this from the grip site touches no part of
+/// the hand: the fingertips reach about 6 cm around it (`mjcf/hand.xml`),
+/// plus the ball's radius (2.5 cm) and a margin.
+const HAND_CLEARANCE: f64 = 0.15;
+
+/// Where the segment `a`–`b` comes down through height `z`.
+fn crossing(a: Vector3<f64>, b: Vector3<f64>, z: f64) -> Vector3<f64> {
+    a + (b - a) * ((a.z - z) / (a.z - b.z))
 }
 
 impl Body for Twin {

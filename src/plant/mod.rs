@@ -351,6 +351,12 @@ impl Scene {
         stepping::ball_speed(v, w, self.ball_kind.radius())
     }
 
+    /// Ball `i`'s linear velocity in the world frame.
+    pub fn ball_velocity(&self, i: usize) -> nalgebra::Vector3<f64> {
+        let da = self.sim.model().joint_dof_adr(self.ids.balls[i].joint);
+        nalgebra::Vector3::from_column_slice(&self.sim.qvel()[da..da + 3])
+    }
+
     /// Sets ball `i`'s linear velocity (world set-up and tests): it is
     /// loose.
     pub fn set_ball_velocity(&mut self, i: usize, v: nalgebra::Vector3<f64>) {
