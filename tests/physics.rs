@@ -262,11 +262,12 @@ fn free_flight_matches_an_independent_integration_of_the_drag_law() {
     }
 }
 
-/// A scene steps with Euler while every ball is held or lies still, and
-/// with its model's RK4 while one is loose (`plant::stepping`); a loose
-/// ball's flight is as exact as under RK4 throughout.
+/// A scene steps with Euler while every ball lies still and the hand is
+/// empty, and with its model's RK4 while a ball is held or loose
+/// (`plant::stepping`); a loose ball's flight is as exact as under RK4
+/// throughout.
 #[test]
-fn the_integrator_is_rk4_only_while_a_ball_is_loose() {
+fn the_integrator_is_rk4_only_while_a_ball_is_in_play() {
     use beerpong::io::Command;
     use beerpong::mujoco::Integrator;
     use beerpong::plant::stepping::Stepping;
@@ -281,6 +282,12 @@ fn the_integrator_is_rk4_only_while_a_ball_is_loose() {
     assert!(!scene.any_ball_loose());
     scene.step_under(&hold).unwrap();
     assert_eq!(scene.sim.model().integrator(), Integrator::Euler);
+    // Held: the arm's motion is the throw's.
+    scene.attach_ball(1).unwrap();
+    scene.step_under(&hold).unwrap();
+    assert_eq!(scene.sim.model().integrator(), Integrator::RK4);
+    scene.release_ball(1).unwrap();
+    scene.place_ball(1, Vector3::new(0.3, -0.3, 0.025)).unwrap();
     // Thrown: the next steps are RK4, and the flight is the model's.
     let p0 = Vector3::new(0.3, 0.0, 1.2);
     let v0 = Vector3::new(1.0, 0.2, 1.5);

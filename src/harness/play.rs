@@ -51,6 +51,9 @@ pub struct PlayReport {
     pub wall_time_s: f64,
     /// Share of the wall time spent inside `mj_step` (world and planning copies).
     pub step_share: f64,
+    /// Wall time the world spent stepping (physics and sensors, no brain):
+    /// `wall_time_s / world_step_s` is the brain's overhead.
+    pub world_step_s: f64,
     /// The robot's time (simulated s) from its look at the table to the
     /// release, by phase; and before it, the latency test and calibration.
     pub cycle_s: Option<Cycle>,
@@ -170,6 +173,7 @@ pub fn play(
     check_cup(target, world.truth().ids.cups.len())?;
     let wall = Instant::now();
     let step0 = crate::mujoco::step_seconds_on_this_thread();
+    let world_step0 = world.stepping_seconds();
     world.set_up(seed)?;
     let mut watched = Watched::new(world, recorder);
     let log = brain.run(&mut watched, Goal::Throw { cup: target })?;
@@ -196,6 +200,7 @@ pub fn play(
         sim_time_s: world.truth().sim.time(),
         wall_time_s: elapsed,
         step_share: (crate::mujoco::step_seconds_on_this_thread() - step0) / elapsed,
+        world_step_s: world.stepping_seconds() - world_step0,
         cycle_s: log
             .release_time
             .and_then(|t| Cycle::pick_to_release(&log.timeline, t)),

@@ -453,7 +453,8 @@ impl Scene {
     /// weld made or broken from what the fingers do).
     pub fn step_under(&mut self, command: &crate::io::Command) -> Result<()> {
         self.actuate(command)?;
-        let integrator = stepping::integrator(self.stepping, self.accurate_integrator, self.any_ball_loose());
+        let in_play = self.held_ball().is_some() || self.any_ball_loose();
+        let integrator = stepping::integrator(self.stepping, self.accurate_integrator, in_play);
         self.sim.set_integrator(integrator);
         self.sim.step()?;
         let held = self.held_ball();

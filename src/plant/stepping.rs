@@ -1,12 +1,20 @@
 //! Which integrator a step uses. RK4 at 1 ms follows a ball's flight to
-//! 1e-9 m of an independent integration (`tests/physics.rs`), and
-//! semi-implicit Euler, MuJoCo's default, drops it by ½·g·dt·t (3.4 mm over
-//! a 0.7 s flight); but Euler costs a quarter of RK4 (one force evaluation
-//! a step, not four; `mujoco-testspeed`: 3.5–4× the steps a second). A ball
-//! that is held, or lies still, moves only with the arm or not at all, and
-//! the arm's servos and contacts are what Euler is made for. So a scene
-//! steps with its model's integrator while any ball is loose (let go,
-//! flying, bouncing, settling), and with Euler otherwise.
+//! 1e-9 m of an independent integration (`tests/physics.rs`), and the
+//! arm's fastest servo (wrist 3: kv 10 N m s/rad on 0.03 kg m² of armature,
+//! a 3 ms time constant) to a small fraction of its lag; semi-implicit
+//! Euler, MuJoCo's default, drops a flying ball by ½·g·dt·t (3.4 mm over a
+//! 0.7 s flight) and integrates that servo's velocity feedback explicitly
+//! (10 % off its lag per step), but costs a quarter of RK4 (one force
+//! evaluation a step, not four; `mujoco-testspeed`: 3.5–4× the steps a
+//! second). Measured: an arm swinging under Euler released 0.4 % slower
+//! than under RK4 in one drawn world, enough to move a rim bounce.
+//!
+//! So a scene steps with its model's integrator while a ball is in play,
+//! that is held by the hand (from the grasp through the lift, the wind-up
+//! and the swing) or loose (let go, flying, bouncing, settling), and with
+//! Euler only while every ball lies still and the hand is empty (the
+//! latency test, the calibration, the look and the reach), where no
+//! motion of the arm reaches a ball.
 //!
 //! Whether a ball is loose follows events, not a speed threshold alone: a
 //! ball let go, placed or given a velocity is loose until it has lain
@@ -22,9 +30,10 @@ use nalgebra::Vector3;
 /// How a [`super::Scene`] chooses its integrator each step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Stepping {
-    /// The model's integrator while a ball is loose, Euler otherwise.
+    /// The model's integrator while a ball is in play (held or loose),
+    /// Euler otherwise.
     #[default]
-    LooseBallsOnly,
+    BallInPlay,
     /// The model's integrator on every step (the reference the switching
     /// is measured against).
     Model,
@@ -93,13 +102,13 @@ pub fn ball_speed(velocity: Vector3<f64>, spin: Vector3<f64>, radius: f64) -> f6
     velocity.norm() + spin.norm() * radius
 }
 
-/// The integrator for a step: `accurate` (the model's) while a ball is
-/// loose, Euler otherwise.
-pub fn integrator(stepping: Stepping, accurate: Integrator, any_loose: bool) -> Integrator {
+/// The integrator for a step: `accurate` (the model's) while a ball is in
+/// play, Euler otherwise.
+pub fn integrator(stepping: Stepping, accurate: Integrator, in_play: bool) -> Integrator {
     match stepping {
         Stepping::Model => accurate,
-        Stepping::LooseBallsOnly if any_loose => accurate,
-        Stepping::LooseBallsOnly => Integrator::Euler,
+        Stepping::BallInPlay if in_play => accurate,
+        Stepping::BallInPlay => Integrator::Euler,
     }
 }
 
@@ -140,13 +149,10 @@ mod tests {
     }
 
     #[test]
-    fn the_model_s_integrator_runs_while_a_ball_is_loose() {
+    fn the_model_s_integrator_runs_while_a_ball_is_in_play() {
         let rk4 = Integrator::RK4;
-        assert_eq!(integrator(Stepping::LooseBallsOnly, rk4, true), rk4);
-        assert_eq!(
-            integrator(Stepping::LooseBallsOnly, rk4, false),
-            Integrator::Euler
-        );
+        assert_eq!(integrator(Stepping::BallInPlay, rk4, true), rk4);
+        assert_eq!(integrator(Stepping::BallInPlay, rk4, false), Integrator::Euler);
         assert_eq!(integrator(Stepping::Model, rk4, false), rk4);
     }
 }

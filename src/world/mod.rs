@@ -91,6 +91,8 @@ pub struct World {
     camera: Option<Renderer>,
     sensors: Sensors,
     time_limit_s: f64,
+    /// Wall time spent stepping (the world's physics and sensors, no brain).
+    stepping: std::time::Duration,
 }
 
 impl std::fmt::Debug for World {
@@ -123,6 +125,7 @@ impl World {
             camera: None,
             sensors,
             time_limit_s: EPISODE_LIMIT_S,
+            stepping: std::time::Duration::ZERO,
         }
     }
 
@@ -165,6 +168,12 @@ impl World {
         &mut self.scene
     }
 
+    /// Wall time (s) this world has spent stepping its physics and reading
+    /// its sensors since it was made: the episode's cost without a brain.
+    pub fn stepping_seconds(&self) -> f64 {
+        self.stepping.as_secs_f64()
+    }
+
     /// The ball the hand holds, if any (ground truth).
     pub fn held_ball(&self) -> Option<usize> {
         self.scene.held_ball()
@@ -189,9 +198,11 @@ impl Body for World {
         // The UR controller rejects a set-point beyond a limit when it
         // arrives, not when it takes effect.
         self.scene.check_command(command)?;
+        let start = std::time::Instant::now();
         let acting = self.sensors.delay.push(*command);
         self.scene.step_under(&acting)?;
         self.sensors.read(&self.scene);
+        self.stepping += start.elapsed();
         Ok(())
     }
 

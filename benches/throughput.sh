@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Issue 11's throughput ratios, each against its reference in the same run:
+#  - the brain's overhead: a whole `play` episode's wall time against the
+#    wall time its world spent stepping (the same episode's steps, timed in
+#    the same process: `world_step_s`);
+#  - `sweep --jobs 2` against `--jobs 1` on the same episodes (the ideal is
+#    the number of free cores);
+#  - the robot's pick-to-release cycle (simulated s) against TossingBot's
+#    7.2 s a cycle.
+# Usage: benches/throughput.sh [EPISODES]   (default 10)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+n=${1:-10}
+cargo build --release -q
+bin=target/release/beerpong
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+for s in $(seq 1 "$n"); do
+  "$bin" play --seed "$s" --target $((s % 6)) --world realistic --json > "$tmp/play_$s.json"
+done
+python3 - "$tmp" "$n" <<'PY'
+import json, statistics, sys
+tmp, n = sys.argv[1], int(sys.argv[2])
+runs = [json.load(open(f"{tmp}/play_{s}.json")) for s in range(1, n + 1)]
+over = [r["wall_time_s"] / r["world_step_s"] for r in runs]
+cycle = [r["cycle_s"]["total"] for r in runs if r.get("cycle_s")]
+wall = [r["wall_time_s"] for r in runs]
+print(f"play, {n} realistic episodes: wall {statistics.median(wall):.2f} s an episode (median), "
+      f"{sum(r['hit'] for r in runs)} hits")
+print(f"brain overhead (episode wall / its world's stepping): median {statistics.median(over):.2f}x "
+      f"(range {min(over):.2f}-{max(over):.2f}); goal <= 1.3x")
+print(f"pick-to-release cycle: median {statistics.median(cycle):.2f} s simulated; "
+      f"TossingBot 7.2 s: {7.2 / statistics.median(cycle):.2f}x its rate")
+PY
+for jobs in 1 2; do
+  start=$(date +%s.%N)
+  "$bin" sweep --episodes $((2 * n)) --jobs "$jobs" --world realistic --out "$tmp/sweep_$jobs.jsonl" > /dev/null
+  end=$(date +%s.%N)
+  echo "$jobs $start $end" >> "$tmp/sweeps"
+done
+python3 - "$tmp/sweeps" "$((2 * n))" "$(nproc)" <<'PY'
+import sys
+rows = [l.split() for l in open(sys.argv[1])]
+t = {int(j): float(e) - float(s) for j, s, e in rows}
+print(f"sweep of {sys.argv[2]} episodes: --jobs 1 {t[1]:.1f} s, --jobs 2 {t[2]:.1f} s: "
+      f"{t[1] / t[2]:.2f}x on {sys.argv[3]} cores (goal >= 1.9x; the other load on the machine counts)")
+PY
