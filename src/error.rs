@@ -270,6 +270,18 @@ pub enum Error {
     #[error("nothing heard in {}: no call recognised, nothing thrown", path.display())]
     NothingHeard { path: PathBuf },
 
+    /// A recording heard, but with too little confidence to name a cup.
+    #[error(
+        "\"{text}\" heard in {} with confidence {confidence:.2}, under the {least:.2} a call needs; not understood, nothing thrown",
+        path.display()
+    )]
+    HeardUnsure {
+        path: PathBuf,
+        text: String,
+        confidence: f64,
+        least: f64,
+    },
+
     /// A recording heard, that names no cup.
     #[error("\"{text}\" heard in {} names no cup of the rack; nothing thrown", path.display())]
     HeardNoCup { path: PathBuf, text: String },

@@ -3,10 +3,9 @@
 //! recognised offline by PocketSphinx. Prints the accuracy table and the
 //! time to recognise against the audio's length (the README's figures).
 
-use beerpong::brain::call::parse_call;
 use beerpong::brain::names::cup_names;
 use beerpong::layout::{Layout, Rack, Table};
-use beerpong::speech::{Listener, wav};
+use beerpong::speech::{Heard, Listener, MIN_CONFIDENCE, wav};
 use rand::{RngExt, SeedableRng};
 use std::path::Path;
 use std::process::Command;
@@ -65,6 +64,21 @@ fn add_noise(path: &Path, out: &Path, snr_db: f64, seed: u64) {
     w.finalize().unwrap();
 }
 
+/// `a` and `b` (16-bit mono WAVs at one rate) added, written to `out`.
+fn mix_wavs(a: &Path, b: &Path, out: &Path) {
+    let read = |p: &Path| -> (hound::WavSpec, Vec<i32>) {
+        let mut r = hound::WavReader::open(p).unwrap();
+        (r.spec(), r.samples::<i16>().map(|s| s.unwrap() as i32).collect())
+    };
+    let ((spec, x), (_, y)) = (read(a), read(b));
+    let mut w = hound::WavWriter::create(out, spec).unwrap();
+    for i in 0..x.len().max(y.len()) {
+        let v = x.get(i).unwrap_or(&0) + y.get(i).unwrap_or(&0);
+        w.write_sample(v.clamp(-32768, 32767) as i16).unwrap();
+    }
+    w.finalize().unwrap();
+}
+
 #[derive(Default, Debug)]
 struct Tally {
     right: usize,
@@ -73,11 +87,11 @@ struct Tally {
 }
 
 #[test]
-#[ignore = "open: PocketSphinx's en-us model mishears espeak-ng's \"back\" (README, \"Calling the shot\"); run with --ignored for the figures"]
 fn every_cup_name_spoken_is_recognised_and_noise_gives_no_wrong_cup() {
     let dir = tempfile::tempdir().unwrap();
     let (mut clean, mut noisy) = (Tally::default(), Tally::default());
     let (mut audio_s, mut decode_s) = (0.0, 0.0);
+    let mut least_right = 1.0f64;
     let mut wrong = Vec::new();
     for rack in [Rack::Six, Rack::Ten] {
         let l = Layout::new(Table::Seed, rack);
@@ -94,15 +108,24 @@ fn every_cup_name_spoken_is_recognised_and_noise_gives_no_wrong_cup() {
                     add_noise(&path, &noisy_path, 20.0, cup as u64 * 7 + speed as u64);
                     for (p, tally) in [(&path, &mut clean), (&noisy_path, &mut noisy)] {
                         let start = Instant::now();
-                        let heard = listener.words(p).map(|h| h.text);
+                        // As `listen` and `--voice` hear it: no cup where
+                        // the words name none or the confidence is short.
+                        let heard = listener.listen(p, &names, names.len());
                         decode_s += start.elapsed().as_secs_f64();
                         audio_s += wav::read_16k(p).unwrap().len() as f64 / wav::RATE as f64;
-                        match heard.ok().map(|t| (parse_call(&t, &names, names.len()), t)) {
-                            Some((Ok(k), _)) if k == cup => tally.right += 1,
-                            Some((Ok(k), t)) => {
+                        match heard {
+                            Ok(h) if h.cup == Some(cup) => {
+                                tally.right += 1;
+                                least_right = least_right.min(h.confidence);
+                            }
+                            Ok(Heard {
+                                cup: Some(k),
+                                text,
+                                confidence,
+                            }) => {
                                 tally.wrong += 1;
                                 wrong.push(format!(
-                                    "{rack:?} {name:?} {voice} {speed}: heard {t:?} (cup {k})"
+                                    "{rack:?} {name:?} {voice} {speed}: heard {text:?} (cup {k}, confidence {confidence:.3})"
                                 ));
                             }
                             other => {
@@ -115,7 +138,9 @@ fn every_cup_name_spoken_is_recognised_and_noise_gives_no_wrong_cup() {
             }
         }
     }
-    eprintln!("clean: {clean:?}\n20 dB SNR: {noisy:?}\naudio {audio_s:.1} s decoded in {decode_s:.1} s");
+    eprintln!(
+        "clean: {clean:?}\n20 dB SNR: {noisy:?}\naudio {audio_s:.1} s decoded in {decode_s:.1} s\nleast confidence of a right call: {least_right:.3}"
+    );
     for w in &wrong {
         eprintln!("wrong: {w}");
     }
@@ -179,4 +204,53 @@ fn listen_prints_what_it_heard_and_a_voice_call_naming_no_cup_throws_nothing() {
             "{args:?}: {err}"
         );
     }
+}
+
+#[test]
+fn a_call_of_the_other_rack_or_two_calls_at_once_name_no_cup() {
+    let dir = tempfile::tempdir().unwrap();
+    let six = Layout::new(Table::Seed, Rack::Six);
+    let names = cup_names(&six.spots(), Table::Seed.cup().rim_radius).unwrap();
+    let mut listener = Listener::new(six).unwrap();
+    // Names of the ten-rack that the six-rack lacks: heard as themselves,
+    // no cup of this rack (a grammar of the six names alone forced them
+    // onto six-rack cups).
+    for (i, call) in ["third left", "second right", "back centre left"]
+        .iter()
+        .enumerate()
+    {
+        let wav = dir.path().join(format!("ten{i}.wav"));
+        speak(call, "en-us", 150, &wav);
+        let h = listener.listen(&wav, &names, names.len()).unwrap();
+        assert_eq!(h.cup, None, "{call:?} heard as {h:?}");
+    }
+    // Two calls spoken at once ("second right" and "back right" over each
+    // other, a ten-rack): heard as "third right", a cup neither named, but
+    // the lattice is split between "third" and "back", and nothing is
+    // named.
+    let ten = Layout::new(Table::Seed, Rack::Ten);
+    let ten_names = cup_names(&ten.spots(), Table::Seed.cup().rim_radius).unwrap();
+    let (pa, pb, mix) = (
+        dir.path().join("a.wav"),
+        dir.path().join("b.wav"),
+        dir.path().join("mix.wav"),
+    );
+    speak("second right", "en-us", 150, &pa);
+    speak("back right", "en-us", 150, &pb);
+    mix_wavs(&pa, &pb, &mix);
+    let h = Listener::new(ten)
+        .unwrap()
+        .listen(&mix, &ten_names, ten_names.len())
+        .unwrap();
+    assert!(
+        h.cup.is_none() && h.confidence < MIN_CONFIDENCE,
+        "two calls at once: {h:?}"
+    );
+    // Through the command line: an error naming the confidence, no throw.
+    let out = Command::new(env!("CARGO_BIN_EXE_beerpong"))
+        .args(["play", "--rack", "ten", "--voice", mix.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("confidence"), "{err}");
 }

@@ -5,7 +5,7 @@
 use crate::error::{Error, Result};
 
 /// Words a call may hold that name nothing.
-const FILLERS: &[&str] = &[
+pub const FILLERS: &[&str] = &[
     "a", "alexa", "aim", "and", "at", "cup", "for", "get", "go", "hit", "in", "into", "it", "lets", "let",
     "me", "now", "number", "of", "on", "one", "please", "robot", "row", "s", "shoot", "sink", "take", "that",
     "the", "throw", "to", "try", "with",

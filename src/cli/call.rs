@@ -84,6 +84,15 @@ pub fn called(text: &str, layout: Layout) -> anyhow::Result<usize> {
 /// or what was heard names no cup.
 fn heard(listener: &mut Listener, path: &Path, layout: Layout) -> anyhow::Result<Heard> {
     let heard = listener.listen(path, &rack_names(layout), layout.cup_count())?;
+    if heard.cup.is_none() && heard.confidence < crate::speech::MIN_CONFIDENCE {
+        return Err(crate::Error::HeardUnsure {
+            path: path.to_owned(),
+            text: heard.text,
+            confidence: heard.confidence,
+            least: crate::speech::MIN_CONFIDENCE,
+        }
+        .into());
+    }
     if heard.cup.is_none() {
         let (path, text) = (path.to_owned(), heard.text);
         return Err(crate::Error::HeardNoCup { path, text }.into());

@@ -1,22 +1,29 @@
 //! The JSGF grammar of called shots that the decoder searches: a cup's
-//! name in the rack played (or in a re-rack formation) or its number, with
-//! the usual words around it ("hit the back left cup"). Only the rack's
-//! own names: fewer words to confuse ("back right" is no "third right" in
-//! a six-rack).
+//! name or its number, with the usual words around it ("hit the back left
+//! cup"). The names are those of both racks and of the re-rack formations,
+//! whichever rack is played: a name of the other rack ("third right" to a
+//! six-rack) is then heard as itself and read as no cup of this one, where
+//! a grammar of this rack's names alone forces it onto one of them (of the
+//! ten-rack's own names spoken by espeak-ng to a six-rack grammar, nearly
+//! all were heard as a six-rack cup).
 
 use crate::brain::call::NUMBER_WORDS;
 use crate::brain::names::cup_names;
 use crate::layout::{FORMATION_COUNTS, Layout, Rack, formation};
 
-/// Every cup name of `layout`'s rack and of the re-rack formations (none
-/// for a random rack), in the dictionary's US spelling, sorted, each once.
+/// Every cup name of the six- and ten-racks and of the re-rack formations
+/// on `layout`'s table (none for a random rack), in the dictionary's US
+/// spelling, sorted, each once.
 pub fn rack_names(layout: Layout) -> Vec<String> {
     let table = layout.table;
     let r = table.cup().rim_radius;
     if layout.rack == Rack::Random {
         return Vec::new();
     }
-    let mut racks = vec![layout.spots()];
+    let mut racks = vec![
+        Layout::new(table, Rack::Six).spots(),
+        Layout::new(table, Rack::Ten).spots(),
+    ];
     racks.extend(FORMATION_COUNTS.iter().filter_map(|&n| formation(table, n)));
     let mut names: Vec<String> = racks
         .iter()
@@ -59,12 +66,19 @@ mod tests {
     use crate::layout::Table;
 
     #[test]
-    fn the_grammar_holds_the_rack_s_names_and_its_re_racks_and_no_other() {
+    fn the_grammar_holds_both_racks_names_and_the_re_racks() {
         let six = rack_names(Layout::default());
-        for n in ["front", "back left", "middle right", "back center", "back"] {
+        for n in [
+            "front",
+            "back left",
+            "middle right",
+            "back center",
+            "back",
+            "third right",
+        ] {
             assert!(six.contains(&n.to_owned()), "{n}: {six:?}");
         }
-        assert!(!six.iter().any(|n| n.contains("third")), "{six:?}");
+        assert_eq!(six, rack_names(Layout::new(Table::Seed, Rack::Ten)));
         let g = jsgf(Layout::new(Table::Regulation, Rack::Ten));
         assert!(g.contains("back center left") && g.contains("| nine;"), "{g}");
         assert!(jsgf(Layout::default()).contains("| five;\n"));

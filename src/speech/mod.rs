@@ -21,6 +21,17 @@ const MODEL_DIR: &str = "/usr/share/pocketsphinx/model/en-us";
 /// The peak below which a recording is silence: −50 dB of full scale.
 const SILENCE_PEAK: u16 = 104;
 
+/// The least confidence (the least posterior of a call's words that are no
+/// fillers, `decoder::Hypothesis`) at which a call names its cup: a word
+/// heard must be more likely than all the other names' words heard in its
+/// place together. Below it the call is not understood.
+pub const MIN_CONFIDENCE: f64 = 0.5;
+
+/// Alternate pronunciations added to the dictionary's: the open vowel of
+/// "back" ([bak], as espeak-ng and northern English speakers say it) and
+/// of "front", which the model hears as AA rather than AE and AH.
+const VARIANTS: [(&str, &str); 2] = [("back(2)", "B AA K"), ("front(2)", "F R AA N T")];
+
 /// What was heard in a call.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Heard {
@@ -28,7 +39,8 @@ pub struct Heard {
     pub text: String,
     /// The cup they name in the rack, if they name one.
     pub cup: Option<usize>,
-    /// The decoder's posterior probability of the words (0..1).
+    /// How sure the decoder is of the words (0..1): the least posterior of
+    /// those that are no fillers; below [`MIN_CONFIDENCE`] `cup` is `None`.
     pub confidence: f64,
 }
 
@@ -45,7 +57,12 @@ impl Listener {
         let dir =
             std::env::var_os("BEERPONG_SPEECH_MODEL").map_or_else(|| PathBuf::from(MODEL_DIR), PathBuf::from);
         let (hmm, dict) = (dir.join("en-us"), dir.join("cmudict-en-us.dict"));
-        let decoder = decoder::Decoder::new(&hmm, &dict, &grammar::jsgf(layout))?;
+        let fillers: Vec<String> = crate::brain::call::FILLERS
+            .iter()
+            .filter(|w| !crate::brain::call::NUMBER_WORDS.contains(w))
+            .map(|w| w.to_string())
+            .collect();
+        let decoder = decoder::Decoder::new(&hmm, &dict, &grammar::jsgf(layout), &VARIANTS, &fillers)?;
         Ok(Listener { decoder })
     }
 
@@ -60,15 +77,21 @@ impl Listener {
                 path: path.to_owned(),
             });
         }
-        self.decoder.decode(&samples)?.ok_or_else(|| Error::NothingHeard {
-            path: path.to_owned(),
-        })
+        self.decoder
+            .decode(&wav::with_floor(&samples))?
+            .ok_or_else(|| Error::NothingHeard {
+                path: path.to_owned(),
+            })
     }
 
-    /// What `path` calls in a rack of `count` cups named `names`.
+    /// What `path` calls in a rack of `count` cups named `names`: no cup
+    /// where the words name none, or where the decoder is less sure of
+    /// them than [`MIN_CONFIDENCE`].
     pub fn listen(&mut self, path: &Path, names: &[String], count: usize) -> Result<Heard> {
         let h = self.words(path)?;
-        let cup = crate::brain::call::parse_call(&h.text, names, count).ok();
+        let cup = crate::brain::call::parse_call(&h.text, names, count)
+            .ok()
+            .filter(|_| h.confidence >= MIN_CONFIDENCE);
         Ok(Heard {
             text: h.text,
             cup,

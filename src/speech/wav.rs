@@ -13,6 +13,11 @@ const PAD_MS: u32 = 300;
 /// Half the taps of the resampler's windowed-sinc kernel, per side.
 const HALF_TAPS: f64 = 16.0;
 
+/// The standard deviation of the noise floor added to a recording (in
+/// 16-bit steps: −70 dB of full scale), and its generator's seed.
+const FLOOR_SIGMA: f64 = 10.0;
+const FLOOR_SEED: u64 = 0x5EED_F100;
+
 /// The samples of `path` at [`RATE`], mono.
 pub fn read_16k(path: &Path) -> Result<Vec<i16>> {
     let bad = |reason: String| Error::BadWav {
@@ -42,6 +47,27 @@ pub fn read_16k(path: &Path) -> Result<Vec<i16>> {
     let pad = vec![0.0; PAD_MS as usize * RATE as usize / 1000];
     let padded = pad.iter().chain(&resampled).chain(&pad);
     Ok(padded.map(|v| (v.clamp(-1.0, 1.0) * 32767.0) as i16).collect())
+}
+
+/// `samples` with a faint white noise floor added (Gaussian, −70 dBFS,
+/// seeded: the same samples always give the same result). The acoustic
+/// model was trained on recordings that are never digitally silent; in
+/// a synthetic or padded call's exact zeros its noise estimate and
+/// features go astray ("front" was heard as "throw at back"). A real
+/// microphone's own floor is well above this one, which changes nothing
+/// there.
+pub fn with_floor(samples: &[i16]) -> Vec<i16> {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(FLOOR_SEED);
+    samples
+        .iter()
+        .map(|&s| {
+            // Box-Muller: a normal deviate from two uniform ones.
+            let (u1, u2): (f64, f64) = (rng.random::<f64>().max(1e-12), rng.random());
+            let n = (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
+            (s as f64 + FLOOR_SIGMA * n).round().clamp(-32768.0, 32767.0) as i16
+        })
+        .collect()
 }
 
 /// The channels' mean.
@@ -127,6 +153,17 @@ mod tests {
         // Upsampling 8 kHz keeps a 1 kHz tone.
         let y = resample(&tone(1000.0, 8000, 0.5), 8000, RATE);
         assert!((rms(&y[1000..7000]) - std::f64::consts::FRAC_1_SQRT_2).abs() < 0.01);
+    }
+
+    #[test]
+    fn the_floor_is_faint_seeded_and_takes_away_digital_silence() {
+        let zeros = vec![0i16; 16_000];
+        let a = with_floor(&zeros);
+        assert_eq!(a, with_floor(&zeros));
+        let rms = (a.iter().map(|&v| (v as f64).powi(2)).sum::<f64>() / a.len() as f64).sqrt();
+        assert!((rms - FLOOR_SIGMA).abs() < 0.5, "{rms}");
+        assert!(a.iter().all(|v| v.unsigned_abs() < 104), "below the silence peak");
+        assert!(with_floor(&[32767])[0] > 32767 - 60, "clamped, not wrapped");
     }
 
     #[test]
