@@ -223,6 +223,10 @@ fn a_call_of_the_other_rack_or_two_calls_at_once_name_no_cup() {
         speak(call, "en-us", 150, &wav);
         let h = listener.listen(&wav, &names, names.len()).unwrap();
         assert_eq!(h.cup, None, "{call:?} heard as {h:?}");
+        assert!(
+            h.text.replace("center", "centre").contains(call),
+            "{call:?} heard as {h:?}"
+        );
     }
     // Two calls spoken at once ("second right" and "back right" over each
     // other, a ten-rack): heard as "third right", a cup neither named, but
