@@ -75,35 +75,19 @@ pub fn defer_stuck(ranked: &[usize], misses_in_a_row: &[usize]) -> Vec<usize> {
     order
 }
 
-/// What the robot learned from its throws: the errors of where the ball
-/// passed the rim's height against where it aimed, along the throw and
-/// across it, each per metre of throw (drag the robot does not know
+/// What the robot learned from its throws: the mean error of where the
+/// ball passed the rim's height against where it aimed, along the throw
+/// and across it, each per metre of throw (drag the robot does not know
 /// lengthens or shortens every throw in proportion to its range), as
-/// TossingBot's residual on its physics model. A throw is corrected by the
-/// errors of throws of about its range ([`RANGE_BANDWIDTH`]): the swings
-/// that carry the ball farthest run at the limits, where a late let-go
-/// costs them more, and their errors do not hold for the front of the rack.
-#[derive(Debug, Clone, Default, Serialize)]
+/// TossingBot's residual on its physics model.
+#[derive(Debug, Clone, Copy, Default, Serialize)]
 pub struct Residual {
-    /// Mean error along the throw and across it (to the left), per metre,
-    /// over every throw seen.
+    /// Mean error along the throw and across it (to the left), per metre.
     pub along: f64,
     pub across: f64,
     /// Throws it has seen.
     pub seen: usize,
-    /// Each throw's range (m) and its errors per metre (along, across).
-    throws: Vec<(f64, f64, f64)>,
 }
-
-/// Errors seen at ranges this far apart (m, one standard deviation of a
-/// Gaussian weight) count for about 60 % of one seen at the same range:
-/// the regulation rack's rows are 8 cm apart (its apex 24 cm before its
-/// back row counts 1 %), a six-rack's 7 cm.
-pub const RANGE_BANDWIDTH: f64 = 0.08;
-
-/// The nominal model's own aim (no error) counts as this many throws at
-/// every range, so that one far throw moves a near aim only a little.
-pub const PRIOR_WEIGHT: f64 = 0.5;
 
 /// Unit vectors along a throw from the base towards `p` and to its left.
 fn throw_frame(p: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>, f64) {
@@ -118,33 +102,16 @@ impl Residual {
         let (u, n, d) = throw_frame(aimed);
         let e = Vector3::new(seen[0] - aimed.x, seen[1] - aimed.y, 0.0);
         let k = self.seen as f64;
-        let (along, across) = (e.dot(&u) / d, e.dot(&n) / d);
-        self.along = (self.along * k + along) / (k + 1.0);
-        self.across = (self.across * k + across) / (k + 1.0);
-        self.throws.push((d, along, across));
+        self.along = (self.along * k + e.dot(&u) / d) / (k + 1.0);
+        self.across = (self.across * k + e.dot(&n) / d) / (k + 1.0);
         self.seen += 1;
-    }
-
-    /// The errors per metre (along, across) expected of a throw of range
-    /// `d`: the throws seen weighted by how near their range was, with the
-    /// nominal model's zero as [`PRIOR_WEIGHT`] throws.
-    pub fn at_range(&self, d: f64) -> (f64, f64) {
-        let (mut w, mut along, mut across) = (PRIOR_WEIGHT, 0.0, 0.0);
-        for &(di, a, c) in &self.throws {
-            let wi = (-0.5 * ((di - d) / RANGE_BANDWIDTH).powi(2)).exp();
-            w += wi;
-            along += wi * a;
-            across += wi * c;
-        }
-        (along / w, across / w)
     }
 
     /// Where to aim so that a throw at `rim` lands on it, given the errors
     /// seen so far.
     pub fn aim_for(&self, rim: &Vector3<f64>) -> Vector3<f64> {
         let (u, n, d) = throw_frame(rim);
-        let (along, across) = self.at_range(d);
-        rim - (u * along + n * across) * d
+        rim - (u * self.along + n * self.across) * d
     }
 }
 
@@ -192,32 +159,8 @@ mod tests {
         r.learn(&Vector3::new(1.5, 0.0, 0.11), [1.53, 0.0]);
         r.learn(&Vector3::new(1.5, 0.0, 0.11), [1.53, 0.0]);
         assert!((r.along - 0.02).abs() < 1e-12 && r.across.abs() < 1e-12);
-        // At 1.5 m the two throws count against half a throw of the
-        // model's own zero: it aims 2.4 cm short.
-        let aim = r.aim_for(&Vector3::new(1.5, 0.0, 0.11));
-        assert!(
-            (aim.x - (1.5 - 0.8 * 0.03)).abs() < 1e-12 && aim.y.abs() < 1e-12,
-            "{aim}"
-        );
-        // One bandwidth on they count 61 % each.
-        let w = (-0.5f64).exp() * 2.0;
-        let d = 1.5 + RANGE_BANDWIDTH;
-        let aim = r.aim_for(&Vector3::new(d, 0.0, 0.11));
-        let expected = d - 0.02 * w / (w + PRIOR_WEIGHT) * d;
-        assert!((aim.x - expected).abs() < 1e-12, "{aim} vs {expected}");
-    }
-
-    #[test]
-    fn errors_at_the_back_of_the_rack_barely_move_the_front_s_aim() {
-        let mut r = Residual::default();
-        // The back row (2.27 m) comes down 8 cm short, three times.
-        for _ in 0..3 {
-            r.learn(&Vector3::new(2.27, 0.0, 0.11), [2.19, 0.0]);
-        }
-        let back = r.aim_for(&Vector3::new(2.27, 0.0, 0.11));
-        let apex = r.aim_for(&Vector3::new(2.03, 0.0, 0.11));
-        assert!(back.x > 2.27 + 0.06, "{back}");
-        // 24 cm nearer: under 6 mm of it.
-        assert!(apex.x > 2.03 && apex.x < 2.03 + 0.006, "{apex}");
+        // At 1.6 m it aims 3.2 cm short.
+        let aim = r.aim_for(&Vector3::new(1.6, 0.0, 0.11));
+        assert!((aim.x - 1.568).abs() < 1e-12 && aim.y.abs() < 1e-12, "{aim}");
     }
 }
