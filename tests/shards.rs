@@ -222,29 +222,25 @@ fn summarize_names_missing_and_duplicated_episodes() {
         path
     };
     let summarize = |files: &[&Path]| run(beerpong().arg("summarize").args(files).arg("--json"));
+    // Exits 1 saying `text`, and still prints the summary.
+    let incomplete = |files: &[&Path], text: &str| -> serde_json::Value {
+        let out = summarize(files);
+        assert_eq!(out.status.code(), Some(1));
+        assert!(stderr(&out).contains(text), "{}", stderr(&out));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
     // Shards 1 and 3 of 3 of a sweep of 6: shard 2's 1 and 4 are missing.
     let (a, c) = (write("a", &[0, 3], Some(6)), write("c", &[2, 5], Some(6)));
-    let out = summarize(&[&a, &c]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(
-        stderr(&out).contains("the sweep from seed base 9 is incomplete: indices 2 of 6 missing (1, 4)"),
-        "{}",
-        stderr(&out)
+    let s = incomplete(
+        &[&a, &c],
+        "the sweep from seed base 9 is incomplete: indices 2 of 6 missing (1, 4)",
     );
-    let s: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(s["episodes"], 4, "the summary is still printed");
     assert_eq!(s["sweeps"][0]["missing"], serde_json::json!([1, 4]));
     assert_eq!(s["sweeps"][0]["seed_base"], 9);
     // A shard merged twice: its episodes named, and counted once.
     let b = write("b", &[1, 4], Some(6));
-    let out = summarize(&[&a, &b, &c, &b]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(
-        stderr(&out).contains("2 given more than once (1, 4)"),
-        "{}",
-        stderr(&out)
-    );
-    let s: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let s = incomplete(&[&a, &b, &c, &b], "2 given more than once (1, 4)");
     assert_eq!((s["episodes"].as_u64(), s["hits"].as_u64()), (Some(6), Some(6)));
     // All there: success, said in the text.
     let out = run(beerpong().arg("summarize").args([&a, &b, &c]));
@@ -264,14 +260,10 @@ fn summarize_names_missing_and_duplicated_episodes() {
     .unwrap();
     let three = dir.path().join("three");
     std::fs::write(&three, [0, 1].map(|k| episode_from(3, k, Some(3))).concat()).unwrap();
-    let out = summarize(&[&one, &three]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(
-        stderr(&out).contains("the sweep from seed base 3 is incomplete: indices 1 of 3 missing (2)"),
-        "{}",
-        stderr(&out)
+    let s = incomplete(
+        &[&one, &three],
+        "the sweep from seed base 3 is incomplete: indices 1 of 3 missing (2)",
     );
-    let s: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(s["episodes"], 5);
     assert_eq!(s["sweeps"][0]["duplicated_count"], 0);
     // The last shard missing: the lines' sweep size tells.

@@ -563,7 +563,7 @@ impl Model {
             viscosity: o.viscosity,
             // MuJoCo's compiler writes only valid codes; the fallbacks are
             // its defaults.
-            integrator: Integrator::from_raw(o.integrator).unwrap_or(Integrator::Euler),
+            integrator: self.integrator(),
             cone: Cone::from_raw(o.cone).unwrap_or(Cone::Pyramidal),
             impratio: o.impratio,
             tolerance: o.tolerance,

@@ -331,30 +331,44 @@ impl Scene {
     /// Ball `i`'s angular velocity in the world frame (a free joint's
     /// angular velocity is in the body's own frame).
     pub fn ball_spin(&self, i: usize) -> nalgebra::Vector3<f64> {
+        self.sim.body_quat(self.ids.balls[i].body) * self.ball_local_spin(i)
+    }
+
+    /// Ball `i`'s free joint's velocities: linear (world frame), then
+    /// angular (the ball's frame).
+    fn ball_qvel(&self, i: usize) -> &[f64] {
         let da = self.sim.model().joint_dof_adr(self.ids.balls[i].joint);
-        let local = nalgebra::Vector3::from_column_slice(&self.sim.qvel()[da + 3..da + 6]);
-        self.sim.body_quat(self.ids.balls[i].body) * local
+        &self.sim.qvel()[da..da + 6]
+    }
+
+    /// Ball `i`'s angular velocity in its own frame.
+    fn ball_local_spin(&self, i: usize) -> nalgebra::Vector3<f64> {
+        nalgebra::Vector3::from_column_slice(&self.ball_qvel(i)[3..])
     }
 
     /// Whether any ball is loose ([`stepping::Looseness`]).
     pub fn any_ball_loose(&self) -> bool {
-        let held = self.held_ball();
+        self.any_loose_with(self.held_ball())
+    }
+
+    /// Whether any ball is loose while the hand holds `held`.
+    fn any_loose_with(&self, held: Option<usize>) -> bool {
         (0..NUM_BALLS).any(|i| self.looseness[i].is_loose(held == Some(i)))
     }
 
-    /// Ball `i`'s speed for the integrator choice.
+    /// Ball `i`'s speed for the integrator choice (the spin's norm is the
+    /// same in either frame).
     fn ball_speed(&self, i: usize) -> f64 {
-        let da = self.sim.model().joint_dof_adr(self.ids.balls[i].joint);
-        let qvel = &self.sim.qvel()[da..da + 6];
-        let v = nalgebra::Vector3::from_column_slice(&qvel[..3]);
-        let w = nalgebra::Vector3::from_column_slice(&qvel[3..]);
-        stepping::ball_speed(v, w, self.ball_kind.radius())
+        stepping::ball_speed(
+            self.ball_velocity(i),
+            self.ball_local_spin(i),
+            self.ball_kind.radius(),
+        )
     }
 
     /// Ball `i`'s linear velocity in the world frame.
     pub fn ball_velocity(&self, i: usize) -> nalgebra::Vector3<f64> {
-        let da = self.sim.model().joint_dof_adr(self.ids.balls[i].joint);
-        nalgebra::Vector3::from_column_slice(&self.sim.qvel()[da..da + 3])
+        nalgebra::Vector3::from_column_slice(&self.ball_qvel(i)[..3])
     }
 
     /// Sets ball `i`'s linear velocity (world set-up and tests): it is
@@ -453,11 +467,12 @@ impl Scene {
     /// weld made or broken from what the fingers do).
     pub fn step_under(&mut self, command: &crate::io::Command) -> Result<()> {
         self.actuate(command)?;
-        let in_play = self.held_ball().is_some() || self.any_ball_loose();
+        // A step does not make or break the weld (the gripper does, below).
+        let held = self.held_ball();
+        let in_play = held.is_some() || self.any_loose_with(held);
         let integrator = stepping::integrator(self.stepping, self.accurate_integrator, in_play);
         self.sim.set_integrator(integrator);
         self.sim.step()?;
-        let held = self.held_ball();
         for i in 0..NUM_BALLS {
             let speed = self.ball_speed(i);
             self.looseness[i].update(held == Some(i), speed);
