@@ -55,6 +55,9 @@ fn a_nominal_game_is_cleared_and_the_robot_sees_where_each_ball_went() {
         );
         let miss = (truth[0] - rim[0]).hypot(truth[1] - rim[1]);
         assert!((miss - t.miss_m.unwrap()).abs() < 1e-12);
+        // Its hand lets go on time, and the flights say so.
+        let late = t.observed_fit.unwrap().let_go_late_s.unwrap();
+        assert!(late.abs() < 0.0015, "read {late} s late");
     }
     // Every cup hit once: no throw went at a cup already taken.
     let mut targets: Vec<usize> = r
@@ -179,6 +182,31 @@ fn the_robot_learns_a_drag_it_was_not_told_from_where_its_balls_came_down() {
     let first = r.throw_log[0].observed_landing.unwrap();
     let rim = r.throw_log[0].target;
     assert!(first[0] < 1.56, "seen short of cup {rim}: {first:?}");
+}
+
+/// A hand that lets go 6 ms late (a world-only change: the robot still
+/// believes its gripper's nominal latency) throws 2 % slow on the first
+/// throw; the watched flight tells by how much, and from then on the
+/// fingers open that much earlier.
+#[test]
+fn the_robot_learns_how_late_its_hand_lets_go_from_the_flights_it_watches() {
+    let mut scene = Scene::load(BallKind::Seed).unwrap();
+    scene.gripper.release_jitter = 0.006;
+    let r = play_game(scene, 1, 3);
+    let late: Vec<f64> = r
+        .throw_log
+        .iter()
+        .map(|t| t.observed_fit.unwrap().let_go_late_s.unwrap())
+        .collect();
+    for l in &late {
+        assert!(
+            (l - 0.006).abs() < 0.0015,
+            "read {late:?} s late against 0.006: {}",
+            r.to_text()
+        );
+    }
+    let hits = r.throw_log[1..].iter().filter(|t| t.landed_cup.is_some()).count();
+    assert_eq!(hits, 2, "{}", r.to_text());
 }
 
 #[test]

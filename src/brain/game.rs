@@ -4,6 +4,7 @@
 //! comes from the camera and the robot's own model.
 
 use crate::brain::observe::SeenFlight;
+use crate::brain::throw::SwingKind;
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -23,6 +24,8 @@ pub struct ThrowRecord {
     pub seen: Option<SeenFlight>,
     /// Its clock at the planned release (s).
     pub release_time: f64,
+    /// Which joints swung.
+    pub swing: SwingKind,
 }
 
 /// A re-rack the robot saw: the rims as it named them afresh (the name is
@@ -96,6 +99,40 @@ fn throw_frame(p: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>, f64) {
     (along, Vector3::new(-along.y, along.x, 0.0), d)
 }
 
+/// One [`Residual`] per swing: each swing's joints bring their own servo
+/// errors (the arm's swing is joints 2–4 alone, the long one every joint,
+/// the wrists at twice the shoulder's speed), which a shared residual would
+/// average across the rows each one throws at.
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct Residuals {
+    pub arm: Residual,
+    pub full: Residual,
+    /// Every throw's (the air's share is the same for both swings).
+    pub all: Residual,
+}
+
+impl Residuals {
+    /// The residual for a swing of `kind`: its own once it has seen one,
+    /// else every throw's.
+    pub fn of(&self, kind: SwingKind) -> &Residual {
+        let own = match kind {
+            SwingKind::Arm => &self.arm,
+            SwingKind::Full => &self.full,
+        };
+        if own.seen > 0 { own } else { &self.all }
+    }
+
+    /// Adds a throw of `kind` aimed at `aimed` that passed the rim's
+    /// height at `seen`.
+    pub fn learn(&mut self, kind: SwingKind, aimed: &Vector3<f64>, seen: [f64; 2]) {
+        match kind {
+            SwingKind::Arm => self.arm.learn(aimed, seen),
+            SwingKind::Full => self.full.learn(aimed, seen),
+        }
+        self.all.learn(aimed, seen);
+    }
+}
+
 impl Residual {
     /// Adds a throw aimed at `aimed` that passed the rim's height at `seen`.
     pub fn learn(&mut self, aimed: &Vector3<f64>, seen: [f64; 2]) {
@@ -162,5 +199,18 @@ mod tests {
         // At 1.6 m it aims 3.2 cm short.
         let aim = r.aim_for(&Vector3::new(1.6, 0.0, 0.11));
         assert!((aim.x - 1.568).abs() < 1e-12 && aim.y.abs() < 1e-12, "{aim}");
+    }
+
+    #[test]
+    fn each_swing_learns_its_own_errors_from_every_throws_until_its_first() {
+        let mut r = Residuals::default();
+        let at = Vector3::new(2.0, 0.0, 0.11);
+        r.learn(SwingKind::Arm, &at, [2.02, 0.0]);
+        // No long swing yet: it starts from what every throw showed.
+        assert_eq!(r.of(SwingKind::Full).along, r.arm.along);
+        r.learn(SwingKind::Full, &at, [1.96, 0.0]);
+        assert!((r.of(SwingKind::Full).along + 0.02).abs() < 1e-12);
+        assert!((r.of(SwingKind::Arm).along - 0.01).abs() < 1e-12);
+        assert!((r.all.along + 0.005).abs() < 1e-12);
     }
 }

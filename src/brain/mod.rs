@@ -12,6 +12,7 @@ pub mod game;
 pub mod kinematics;
 pub mod knowledge;
 pub mod latency;
+pub mod let_go;
 pub mod limits;
 pub mod names;
 pub mod observe;
@@ -34,7 +35,9 @@ use crate::brain::perception::CameraFrame;
 use crate::brain::pick::{PickConfig, PickPlan};
 use crate::brain::rack::{RackMemory, RackView};
 use crate::brain::runner::Runner;
-use crate::brain::throw::{Belief, ModelPlanner, Planner, SeedPlanner, ThrowConfig, ThrowPlan, ThrowPlanner};
+use crate::brain::throw::{
+    Belief, ModelPlanner, Planner, SeedPlanner, SwingKind, ThrowConfig, ThrowPlan, ThrowPlanner,
+};
 use crate::brain::timeline::Phase;
 use crate::brain::twin::Twin;
 use crate::brain::vision::{CupConfig, DetectedCup, PinholeCamera};
@@ -81,7 +84,9 @@ pub struct BrainLog {
     pub throws: Vec<game::ThrowRecord>,
     /// The re-racks it saw (each time it named the rack afresh).
     pub reracks_seen: Vec<game::RerackSeen>,
-    pub residual: game::Residual,
+    pub residual: game::Residuals,
+    /// How late its hand lets go, as the game's watched throws showed.
+    pub let_go: let_go::LetGo,
     /// Whether it saw no cup left at its last look.
     pub cleared: bool,
     /// The stages of its work, on its own clock.
@@ -293,6 +298,7 @@ impl<T: ThrowPlanner> Player<T> {
             cups,
             other_ball: others.first().copied(),
             latency_ticks,
+            let_go_late: 0.0,
         })
     }
 
@@ -360,12 +366,12 @@ impl<T: ThrowPlanner> Player<T> {
                 other => other?,
             };
             misses_in_a_row = 0;
+            belief.let_go_late = log.let_go.lateness();
             // The best target it can reach: what it learned may put a back
             // cup beyond the limits.
             let mut chosen = None;
             for &target in &ranked {
-                belief.cups[target] = log.residual.aim_for(&cups[target]);
-                match self.planner.plan(runner, target, &belief, &self.throw) {
+                match self.plan_aimed(runner, target, &cups[target], &mut belief, &log.residual) {
                     Ok(plan) => {
                         chosen = Some((target, plan));
                         break;
@@ -387,12 +393,11 @@ impl<T: ThrowPlanner> Player<T> {
                     let flight = &self.knowledge.flight;
                     let path = &log.planned_path;
                     observe::watch_landing(runner, &camera, flight, &planned, path, t + let_go, aimed.z)?
+                        .map(|w| (w, let_go))
                 }
                 None => None,
             };
-            if let Some((seen, _)) = watched {
-                log.residual.learn(&aimed, seen);
-            }
+            let watched = watched.map(|(w, let_go)| self.learn_from(w, let_go, &aimed, &belief, log));
             log.throws.push(game::ThrowRecord {
                 target,
                 rim: rim.into(),
@@ -400,6 +405,7 @@ impl<T: ThrowPlanner> Player<T> {
                 observed: watched.map(|w| w.0),
                 seen: watched.map(|w| w.1),
                 release_time: t,
+                swing: log.throw.as_ref().map_or(SwingKind::Arm, |p| p.kind),
             });
             // The ball settles, the cup (if hit) is taken away, the ball
             // boy brings the ball back; the arm parks meanwhile.
@@ -410,6 +416,60 @@ impl<T: ThrowPlanner> Player<T> {
             runner.wait((BALL_BOY_WAIT - parked_in).max(0.0))?;
         }
         Ok(())
+    }
+
+    /// Plans a throw at `target` (its rim seen at `rim`), aimed where what
+    /// it learned of the swing that reaches it says (the arm's swing first;
+    /// if that cannot reach, the long one's, planned again with its own).
+    fn plan_aimed(
+        &mut self,
+        runner: &Runner,
+        target: usize,
+        rim: &Vector3<f64>,
+        belief: &mut Belief,
+        residuals: &game::Residuals,
+    ) -> Result<ThrowPlan> {
+        belief.cups[target] = residuals.of(SwingKind::Arm).aim_for(rim);
+        let plan = self.planner.plan(runner, target, belief, &self.throw)?;
+        let aim = residuals.of(plan.kind).aim_for(rim);
+        if aim == belief.cups[target] {
+            return Ok(plan);
+        }
+        belief.cups[target] = aim;
+        self.planner.plan(runner, target, belief, &self.throw)
+    }
+
+    /// Learns from a watched throw (landing `w.0` seen through the fitted
+    /// flight `w.2`, its state `let_go` s after the release instant): how late the hand let go, and what is left of the
+    /// miss once that is accounted for, per metre of throw. Returns the
+    /// landing and how the flight was seen.
+    fn learn_from(
+        &self,
+        w: ([f64; 2], observe::SeenFlight, observe::FlightFit),
+        let_go: f64,
+        aimed: &Vector3<f64>,
+        belief: &Belief,
+        log: &mut BrainLog,
+    ) -> ([f64; 2], observe::SeenFlight) {
+        let (seen, mut how, fit) = w;
+        let flight = &self.knowledge.flight;
+        let kind = log.throw.as_ref().map_or(SwingKind::Arm, |p| p.kind);
+        let late = log
+            .throw
+            .as_ref()
+            .and_then(|plan| let_go::late_let_go(flight, &fit, let_go, &plan.probes, aimed.z));
+        match late {
+            Some(l) => {
+                let absolute = belief.let_go_late + l.late;
+                log::info!("the hand let go {:.1} ms late", absolute * 1e3);
+                log.let_go.learn(absolute);
+                how.let_go_late_s = Some(absolute);
+                log.residual
+                    .learn(kind, aimed, [seen[0] - l.shift[0], seen[1] - l.shift[1]]);
+            }
+            None => log.residual.learn(kind, aimed, seen),
+        }
+        (seen, how)
     }
 
     /// The cup `text` calls in the rack as seen (`cups`, those `left`
@@ -453,7 +513,7 @@ impl<T: ThrowPlanner> Player<T> {
         log.release_time = Some(crate::brain::throw::execute_swing(
             runner,
             &plan.swing,
-            self.throw.finger_lead,
+            plan.finger_lead,
         )?);
         log.throw = Some(plan);
         Ok(())
@@ -468,19 +528,10 @@ const PATH_STEP: f64 = 1e-3;
 /// rollout had it, else the swing's nominal release state, at once.
 fn planned_start(plan: &ThrowPlan, belief: &Belief) -> (BallState, f64) {
     let nominal = crate::brain::throw::nominal_release(&plan.swing, belief);
-    match plan.imagined.as_ref().map(|f| (f.path.as_slice(), f)) {
-        Some(([p0, p1, p2, ..], f)) => (
-            BallState {
-                pos: *p0,
-                // Second order, one-sided: the chord's velocity is that of
-                // half a tick later (g dt / 2 off, 3 mm over a flight).
-                vel: (4.0 * p1 - 3.0 * p0 - p2) / (2.0 * PATH_STEP),
-                omega: f.spin,
-            },
-            f.let_go_after,
-        ),
-        _ => (nominal, 0.0),
-    }
+    plan.imagined
+        .as_ref()
+        .and_then(|f| Some((f.start_state()?, f.let_go_after)))
+        .unwrap_or((nominal, 0.0))
 }
 
 /// The planned flight from the let-go to the floor, a point a tick: the

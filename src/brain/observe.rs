@@ -179,12 +179,16 @@ pub struct SeenFlight {
     pub rms_px: f64,
     /// The fitted drag as a factor of the nominal.
     pub drag: f64,
+    /// How late the hand let go, from this flight (s against the nominal
+    /// latency; [`crate::brain::let_go`]), where it could tell.
+    #[serde(default)]
+    pub let_go_late_s: Option<f64>,
 }
 
 /// Watches a throw released at `release_time` (the robot's clock) whose
 /// planned release state is `planned` and planned flight `path` (1 ms a
 /// point), and fits its flight: where it came down through `rim_z` and
-/// how it was seen. `None` where too few frames found the ball.
+/// how it was seen, and the fit. `None` where too few frames found the ball.
 pub fn watch_landing(
     runner: &mut Runner,
     camera: &PinholeCamera,
@@ -193,7 +197,7 @@ pub fn watch_landing(
     path: &[Vector3<f64>],
     release_time: f64,
     rim_z: f64,
-) -> Result<Option<([f64; 2], SeenFlight)>> {
+) -> Result<Option<([f64; 2], SeenFlight, FlightFit)>> {
     let sightings = watch_flight(runner, camera, path, release_time, rim_z, flight.radius)?;
     let Some(cross) = path.windows(2).position(|w| w[0].z >= rim_z && w[1].z < rim_z) else {
         return Ok(None);
@@ -212,8 +216,9 @@ pub fn watch_landing(
             kept: f.kept,
             rms_px: f.rms_px,
             drag: f.drag,
+            let_go_late_s: None,
         };
-        Some((f.crossing(flight, rim_z)?, seen))
+        Some((f.crossing(flight, rim_z)?, seen, f))
     }))
 }
 
@@ -234,6 +239,11 @@ pub struct FlightFit {
 }
 
 impl FlightFit {
+    /// The flight model with the fitted drag.
+    pub fn flight(&self, flight: &FlightModel) -> FlightModel {
+        with_drag(flight, self.drag)
+    }
+
     /// Where the fitted flight comes down through height `z`.
     pub fn crossing(&self, flight: &FlightModel, z: f64) -> Option<[f64; 2]> {
         let model = with_drag(flight, self.drag);

@@ -19,6 +19,7 @@
 use crate::brain::ballistics::{BallState, FlightModel};
 use crate::brain::kinematics::{self, Joints};
 use crate::brain::knowledge;
+use crate::brain::let_go::{self, Probe};
 use crate::brain::limits::Limits;
 use crate::brain::runner::{FINGERS_OPEN, Runner};
 use crate::brain::timeline::Phase;
@@ -66,7 +67,7 @@ pub struct SwingShape {
 }
 
 /// Which joints swing.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum SwingKind {
     /// Shoulder, elbow and wrist 1 in the arm's plane (the seed's swing).
@@ -256,6 +257,9 @@ pub struct Belief {
     pub other_ball: Option<Vector3<f64>>,
     /// The command latency it measured (control ticks).
     pub latency_ticks: usize,
+    /// How late (s) it believes its hand lets go after the gripper's
+    /// nominal latency (learned from watched throws; 0 before any).
+    pub let_go_late: f64,
 }
 
 /// The planned throw.
@@ -279,6 +283,13 @@ pub struct ThrowPlan {
     /// ball then is, which the set-points' nominal release state is not
     /// where a fast wrist carries the ball on for some milliseconds.
     pub imagined: Option<ImaginedFlight>,
+    /// How long before the release instant the fingers are commanded open
+    /// (s): the gripper's nominal latency plus the lateness believed.
+    pub finger_lead: f64,
+    /// The chosen swing's imagined flights let go at other times, its own
+    /// among them (empty for a planner without rollouts): what a late
+    /// let-go would have thrown.
+    pub probes: Vec<Probe>,
 }
 
 fn unreachable(target: &Vector3<f64>, reason: Unreachable) -> Error {
@@ -415,6 +426,63 @@ fn rollout(
     cfg: &ThrowConfig,
     rim_z: f64,
 ) -> Result<(Option<Vector3<f64>>, Option<ImaginedFlight>)> {
+    rollout_late(twin, runner, belief, swing, cfg, rim_z, 0.0)
+}
+
+/// [`rollout`] with an imagined hand that lets go `late` s after the
+/// plan expects it to.
+fn rollout_late(
+    twin: &mut Twin,
+    runner: &Runner,
+    belief: &Belief,
+    swing: &Swing,
+    cfg: &ThrowConfig,
+    rim_z: f64,
+    late: f64,
+) -> Result<(Option<Vector3<f64>>, Option<ImaginedFlight>)> {
+    twin.expect_let_go_late(belief.let_go_late + late);
+    let released = imagine_swing(twin, runner, belief, swing, finger_lead(cfg, belief))?;
+    let still = Command::hold(FINGERS_OPEN);
+    let crossing = twin.fly_to(rim_z, 3.0, &still)?;
+    Ok((crossing, twin.flight_since(released)))
+}
+
+/// The chosen swing's flights let go at [`let_go::PROBES`] against the
+/// plan, and its own (`imagined`), for the watch to tell how late the
+/// hand truly let go.
+fn late_probes(
+    twin: &mut Twin,
+    runner: &Runner,
+    belief: &Belief,
+    swing: &Swing,
+    cfg: &ThrowConfig,
+    rim_z: f64,
+    imagined: Option<&ImaginedFlight>,
+) -> Result<Vec<Probe>> {
+    let probe = |late: f64, f: &ImaginedFlight| {
+        f.start_state().map(|start| Probe {
+            late,
+            start,
+            after: f.let_go_after,
+        })
+    };
+    let mut probes: Vec<Probe> = imagined.and_then(|f| probe(0.0, f)).into_iter().collect();
+    for late in let_go::PROBES {
+        let (_, flight) = rollout_late(twin, runner, belief, swing, cfg, rim_z, late)?;
+        probes.extend(flight.as_ref().and_then(|f| probe(late, f)));
+    }
+    Ok(probes)
+}
+
+/// The fingers' lead for a swing: the nominal latency plus the lateness
+/// believed (never before the swing's timing can hold it: at least 0).
+fn finger_lead(cfg: &ThrowConfig, belief: &Belief) -> f64 {
+    (cfg.finger_lead + belief.let_go_late).max(0.0)
+}
+
+/// Runs `swing` in the imagined world from what the robot senses and
+/// believes; returns the imagined release instant.
+fn imagine_swing(twin: &mut Twin, runner: &Runner, belief: &Belief, swing: &Swing, lead: f64) -> Result<f64> {
     twin.reset(&TwinStart {
         observation: runner.sense(),
         ball_in_ee: belief.ball_in_ee,
@@ -429,10 +497,7 @@ fn rollout(
     r.latency_ticks = belief.latency_ticks;
     r.hold = hold;
     r.fingers = fingers;
-    let released = execute_swing(&mut r, swing, cfg.finger_lead)?;
-    let still = Command::hold(r.fingers);
-    let crossing = twin.fly_to(rim_z, 3.0, &still)?;
-    Ok((crossing, twin.flight_since(released)))
+    execute_swing(&mut r, swing, lead)
 }
 
 /// Which planner throws.
@@ -509,6 +574,8 @@ pub fn plan_throw_seed(
         predicted_miss: f64::NAN,
         rollouts: 0,
         imagined: None,
+        finger_lead: cfg.finger_lead,
+        probes: Vec::new(),
     })
 }
 
@@ -638,6 +705,7 @@ fn plan_with(
     let (miss, scale, aim_offset, imagined) = best.ok_or(Error::NoThrow { cup })?;
     let swing = swing_for(&rim, scale, aim_offset, shape, cfg, &limits, dt)?;
     let s = nominal_release(&swing, belief);
+    let probes = late_probes(twin, runner, belief, &swing, cfg, rim.z, imagined.as_ref())?;
     Ok(ThrowPlan {
         cup,
         kind: shape.kind,
@@ -649,6 +717,8 @@ fn plan_with(
         predicted_miss: miss,
         rollouts,
         imagined,
+        finger_lead: finger_lead(cfg, belief),
+        probes,
     })
 }
 

@@ -48,6 +48,26 @@ pub struct ImaginedFlight {
     pub spin: Vector3<f64>,
 }
 
+/// The step of an imagined flight's path (s): the brain's own model's.
+pub const PATH_STEP: f64 = 1e-3;
+
+impl ImaginedFlight {
+    /// The ball's state as the flight starts (`None` for a path too short
+    /// to tell its velocity).
+    pub fn start_state(&self) -> Option<BallState> {
+        match self.path.as_slice() {
+            [p0, p1, p2, ..] => Some(BallState {
+                pos: *p0,
+                // Second order, one-sided: the chord's velocity is that of
+                // half a tick later (g dt / 2 off, 3 mm over a flight).
+                vel: (4.0 * p1 - 3.0 * p0 - p2) / (2.0 * PATH_STEP),
+                omega: self.spin,
+            }),
+            _ => None,
+        }
+    }
+}
+
 impl std::fmt::Debug for Twin {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Twin")
@@ -164,6 +184,12 @@ impl Twin {
             path: later[start..].iter().map(|k| k.pos).collect(),
             spin: first.spin,
         })
+    }
+
+    /// The hand's let-go as the brain believes it: `late` s after its
+    /// model's nominal latency (learned, [`crate::brain::let_go`]).
+    pub fn expect_let_go_late(&mut self, late: f64) {
+        self.scene.gripper.release_jitter = late;
     }
 
     /// The imagined held ball's centre.

@@ -329,6 +329,9 @@ pub struct ThrowLine {
     pub observed_fit: Option<SeenFlight>,
     /// Where it truly did (ground truth).
     pub landing: Option<[f64; 2]>,
+    /// Which joints swung (null: the hand threw nothing).
+    #[serde(default)]
+    pub swing: Option<crate::brain::throw::SwingKind>,
     /// The robot's time (simulated s) from its look at the table to the
     /// release, by phase.
     #[serde(default)]
@@ -550,6 +553,7 @@ fn line(t: &ThrowRecord, outcomes: &[Outcome]) -> ThrowLine {
         observed_landing: t.observed,
         observed_fit: t.seen,
         landing: o.and_then(|o| o.crossing),
+        swing: Some(t.swing),
         target_rim: o.and_then(rim).map(|r| [r.x, r.y]),
         cycle_s: None,
         since_last_release_s: None,

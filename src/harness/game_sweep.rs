@@ -223,6 +223,7 @@ mod tests {
                 cycle_s: None,
                 since_last_release_s: None,
                 landing: None,
+                swing: None,
                 target_rim: None,
             })
             .collect();

@@ -1,0 +1,234 @@
+//! When the hand truly lets go, learned from watched flights.
+//!
+//! The fingers are commanded open the gripper's nominal latency before the
+//! swing's release instant, but a real hand lets go a little late or early
+//! (its fingers' friction, the ball's grip), by the same amount throw after
+//! throw. At the release the arm is already decelerating at its limits, so
+//! a hand 5 ms late throws 2 % slower and 1.4° higher: 9 cm short on the
+//! regulation table's back row. A late let-go shows in the watched flight
+//! as a velocity the plan did not have, and the brain's own model says
+//! which: the same swing let go later in its imagined world. The
+//! lateness that explains the fitted flight's velocity is learned; the
+//! next swings open the fingers that much earlier, and the imagined hand
+//! lets go that much later. Which velocity a lateness gives is what the
+//! brain's own model says of the same swing let go then (its opening
+//! fingers touch the leaving ball for tens of milliseconds, so no
+//! kinematic carry-on would do).
+
+use crate::brain::ballistics::{BallState, FlightModel};
+use crate::brain::observe::FlightFit;
+use nalgebra::Vector3;
+
+/// What the brain believes about its hand's let-go: one lateness estimate
+/// per watched throw (s, against the nominal latency).
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct LetGo {
+    pub samples: Vec<f64>,
+}
+
+impl LetGo {
+    /// The believed lateness (s): the median of the estimates, 0 (the
+    /// nominal) before any.
+    pub fn lateness(&self) -> f64 {
+        let mut s = self.samples.clone();
+        s.sort_by(f64::total_cmp);
+        match s.len() {
+            0 => 0.0,
+            n if n % 2 == 1 => s[n / 2],
+            n => 0.5 * (s[n / 2 - 1] + s[n / 2]),
+        }
+    }
+
+    /// Adds one throw's estimate.
+    pub fn learn(&mut self, lateness: f64) {
+        self.samples.push(lateness);
+    }
+}
+
+/// What a watched throw says about the let-go.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LateLetGo {
+    /// How much later (s) than the plan expected the hand let go.
+    pub late: f64,
+    /// How far that moved the landing at the rims' height (x, y; m): where
+    /// it came down less this is where a let-go on plan would have.
+    pub shift: [f64; 2],
+}
+
+/// The imagined flight of the executed swing had the hand let go `late`
+/// s later than the plan expected (0: the plan's own): its free flight
+/// from `after` s after the release instant on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Probe {
+    pub late: f64,
+    pub start: BallState,
+    pub after: f64,
+}
+
+/// The lateness the plans probe besides their own (s): the Jaco's 0–10 ms
+/// and some, either side of the belief.
+pub const PROBES: [f64; 4] = [-0.004, 0.004, 0.008, 0.012];
+
+/// `s` flown for `duration` s (never backwards) in steps of about `dt`.
+fn fly(flight: &FlightModel, mut s: BallState, duration: f64, dt: f64) -> BallState {
+    if duration <= 0.0 {
+        return s;
+    }
+    let n = (duration / dt).ceil() as usize;
+    let h = duration / n as f64;
+    for _ in 0..n {
+        s = flight.step(&s, h);
+    }
+    s
+}
+
+/// Steps of the comparisons' flights (s).
+const STEP: f64 = 1e-3;
+
+/// How late the hand let go against the plan, from the flight fitted to
+/// the watched throw (`fit`, its state `fit_after` s after the release
+/// instant) and the imagined flights of the same swing let go at other
+/// times (`probes`, the plan's own among them, `late` 0). The velocities
+/// are compared once every flight is free; the lateness is where the
+/// fitted velocity meets the probes' (linear between neighbours). `None`
+/// outside the probes or without the plan's own.
+pub fn late_let_go(
+    flight: &FlightModel,
+    fit: &FlightFit,
+    fit_after: f64,
+    probes: &[Probe],
+    rim_z: f64,
+) -> Option<LateLetGo> {
+    let mut probes = probes.to_vec();
+    probes.sort_by(|a, b| a.late.total_cmp(&b.late));
+    let own = probes.iter().find(|p| p.late == 0.0)?;
+    let compare_at = probes.iter().map(|p| p.after).fold(fit_after, f64::max) + STEP;
+    let seen = fly(&fit.flight(flight), fit.start, compare_at - fit_after, STEP).vel;
+    let v: Vec<Vector3<f64>> = probes
+        .iter()
+        .map(|p| fly(flight, p.start, compare_at - p.after, STEP).vel)
+        .collect();
+    // The nearest point to the fitted velocity on the probes' polyline.
+    let (segment, along, _) = v
+        .windows(2)
+        .enumerate()
+        .map(|(i, w)| {
+            let d = w[1] - w[0];
+            let s = ((seen - w[0]).dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
+            (i, s, (w[0] + d * s - seen).norm())
+        })
+        .min_by(|a, b| a.2.total_cmp(&b.2))?;
+    let last = v.len() - 2;
+    if (segment == 0 && along == 0.0) || (segment == last && along == 1.0) {
+        return None;
+    }
+    let (a, b) = (&probes[segment], &probes[segment + 1]);
+    let late = a.late + along * (b.late - a.late);
+    let land = |p: &Probe| {
+        flight
+            .cross_descending(&p.start, rim_z, STEP, 3.0)
+            .map(|(c, _)| c.pos)
+    };
+    let (la, lb, l0) = (land(a)?, land(b)?, land(own)?);
+    let at = la + (lb - la) * along;
+    Some(LateLetGo {
+        late,
+        shift: [at.x - l0.x, at.y - l0.y],
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plant::BallKind;
+
+    /// A hand on a 0.5 m arm turning at 8 rad/s and braking at 60 rad/s²
+    /// after the release instant, in the throw's vertical plane: an
+    /// underhand throw leaving 29° up.
+    fn carried_path(dt: f64, ticks: usize) -> Vec<Vector3<f64>> {
+        (0..ticks)
+            .map(|k| {
+                let t = k as f64 * dt;
+                let angle = 0.5 + 8.0 * t - 30.0 * t * t;
+                Vector3::new(0.5 * angle.sin(), 0.0, 1.0 - 0.5 * angle.cos())
+            })
+            .collect()
+    }
+
+    fn let_go_at(path: &[Vector3<f64>], k: usize, dt: f64) -> BallState {
+        BallState {
+            pos: path[k],
+            vel: (path[k + 1] - path[k - 1]) / (2.0 * dt),
+            omega: Vector3::zeros(),
+        }
+    }
+
+    #[test]
+    fn a_flight_let_go_late_is_read_as_late_by_as_much() {
+        let flight = crate::brain::knowledge::flight_model(BallKind::Seed);
+        let dt = 1e-3;
+        let path = carried_path(dt, 200);
+        // The plan lets go at tick 2; it probes 4 ms earlier (clipped to
+        // tick 1) to 12 ms later.
+        let probe = |late_ticks: i64| Probe {
+            late: late_ticks as f64 * dt,
+            start: let_go_at(&path, (2 + late_ticks).max(1) as usize, dt),
+            after: (2 + late_ticks).max(1) as f64 * dt,
+        };
+        let probes: Vec<Probe> = [-1, 0, 4, 8, 12].into_iter().map(probe).collect();
+        // The hand let go at tick 9 (7 ms late). The fit's state is at the
+        // plan's let-go: the true flight, as if it had been flying then
+        // (the observer's back-extrapolation).
+        let late = fitted(fly_back(&flight, let_go_at(&path, 9, dt), 7, dt));
+        let seen = late_let_go(&flight, &late, 0.002, &probes, 0.0).expect("an estimate");
+        assert!((seen.late - 0.007).abs() < 5e-4, "{seen:?}");
+        // The landing moves as the two let-gos' flights say.
+        let land = |k: usize| {
+            flight
+                .cross_descending(&let_go_at(&path, k, dt), 0.0, dt, 3.0)
+                .unwrap()
+                .0
+                .pos
+        };
+        let moved = land(9) - land(2);
+        assert!(moved.norm() > 0.01, "{moved:?}");
+        assert!(
+            (seen.shift[0] - moved.x).hypot(seen.shift[1] - moved.y) < 2e-3,
+            "{seen:?} against {moved:?}"
+        );
+        let on_time =
+            late_let_go(&flight, &fitted(let_go_at(&path, 2, dt)), 0.002, &probes, 0.0).expect("an estimate");
+        assert!(on_time.late.abs() < 3e-4, "{on_time:?}");
+        assert!(on_time.shift[0].hypot(on_time.shift[1]) < 1e-3, "{on_time:?}");
+        // 20 ms late is beyond what it probed: no estimate.
+        let far = fitted(fly_back(&flight, let_go_at(&path, 22, dt), 20, dt));
+        assert_eq!(late_let_go(&flight, &far, 0.002, &probes, 0.0), None);
+    }
+
+    fn fly_back(flight: &FlightModel, mut s: BallState, ticks: usize, dt: f64) -> BallState {
+        for _ in 0..ticks {
+            s = flight.step(&s, -dt);
+        }
+        s
+    }
+
+    fn fitted(start: BallState) -> FlightFit {
+        FlightFit {
+            start,
+            drag: 1.0,
+            rms_px: 0.0,
+            kept: 10,
+            left_out: 0,
+        }
+    }
+
+    #[test]
+    fn the_belief_is_the_median_and_nominal_before_any_throw() {
+        let mut l = LetGo::default();
+        assert_eq!(l.lateness(), 0.0);
+        for x in [0.004, 0.03, 0.005] {
+            l.learn(x);
+        }
+        assert_eq!(l.lateness(), 0.005);
+    }
+}
