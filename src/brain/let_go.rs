@@ -9,8 +9,8 @@
 //! as a velocity the plan did not have, and the brain's own model says
 //! which: the same swing let go later in its imagined world. The
 //! lateness that explains the fitted flight's velocity is learned; the
-//! next swings open the fingers that much earlier, and the imagined hand
-//! lets go that much later. Which velocity a lateness gives is what the
+//! next swings open the fingers that much earlier (less [`MARGIN`]), and
+//! the imagined hand lets go that much later. Which velocity a lateness gives is what the
 //! brain's own model says of the same swing let go then (its opening
 //! fingers touch the leaving ball for tens of milliseconds, so no
 //! kinematic carry-on would do).
@@ -18,6 +18,15 @@
 use crate::brain::ballistics::{BallState, FlightModel};
 use crate::brain::observe::FlightFit;
 use nalgebra::Vector3;
+
+/// A swing is timed for the hand to let go this long (s) after its release
+/// instant rather than at it: a hand early by a tick lets go while the arm
+/// still accelerates, and the fingers behind the ball push it aside (seen:
+/// 2–7 cm sideways on the seed table's back row, with the belief 1 ms too
+/// late), while a late one only throws a little slower, which the twin
+/// expects. The readings scatter by about 1 ms. A cup that the margin's
+/// lost speed puts out of reach is thrown at with none.
+pub const MARGIN: f64 = 0.002;
 
 /// What the brain believes about its hand's let-go: one lateness estimate
 /// per watched throw (s, against the nominal latency).
@@ -66,8 +75,10 @@ pub struct Probe {
 }
 
 /// The lateness the plans probe besides their own (s): the Jaco's 0–10 ms
-/// and some, either side of the belief.
-pub const PROBES: [f64; 4] = [-0.004, 0.004, 0.008, 0.012];
+/// and some, either side of the belief. Each is a rollout of the whole
+/// throw; three points (and the plan's own) follow the velocity's kink at
+/// the release instant, where the arm turns from speeding up to braking.
+pub const PROBES: [f64; 3] = [-0.004, 0.006, 0.012];
 
 /// `s` flown for `duration` s (never backwards) in steps of about `dt`.
 fn fly(flight: &FlightModel, mut s: BallState, duration: f64, dt: f64) -> BallState {

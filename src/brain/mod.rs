@@ -420,7 +420,9 @@ impl<T: ThrowPlanner> Player<T> {
 
     /// Plans a throw at `target` (its rim seen at `rim`), aimed where what
     /// it learned of the swing that reaches it says (the arm's swing first;
-    /// if that cannot reach, the long one's, planned again with its own).
+    /// if that cannot reach, the long one's, planned again with its own),
+    /// letting go the margin after the release instant, or on it where the
+    /// margin's lost speed is out of reach.
     fn plan_aimed(
         &mut self,
         runner: &Runner,
@@ -429,14 +431,44 @@ impl<T: ThrowPlanner> Player<T> {
         belief: &mut Belief,
         residuals: &game::Residuals,
     ) -> Result<ThrowPlan> {
+        let with_margin = self.throw.clone();
+        let (plan, cfg) = match self.plan_aimed_with(runner, target, rim, belief, residuals, &with_margin) {
+            Err(crate::Error::OutOfReach { .. }) if with_margin.let_go_margin > 0.0 => {
+                let none = ThrowConfig {
+                    let_go_margin: 0.0,
+                    ..with_margin
+                };
+                (
+                    self.plan_aimed_with(runner, target, rim, belief, residuals, &none)?,
+                    none,
+                )
+            }
+            other => (other?, with_margin),
+        };
+        let mut plan = plan;
+        // Every throw of a game is watched.
+        self.planner.probe_let_go(runner, belief, &mut plan, &cfg)?;
+        Ok(plan)
+    }
+
+    /// [`Self::plan_aimed`] under `cfg`, before the let-go probes.
+    fn plan_aimed_with(
+        &mut self,
+        runner: &Runner,
+        target: usize,
+        rim: &Vector3<f64>,
+        belief: &mut Belief,
+        residuals: &game::Residuals,
+        cfg: &ThrowConfig,
+    ) -> Result<ThrowPlan> {
         belief.cups[target] = residuals.of(SwingKind::Arm).aim_for(rim);
-        let plan = self.planner.plan(runner, target, belief, &self.throw)?;
+        let plan = self.planner.plan(runner, target, belief, cfg)?;
         let aim = residuals.of(plan.kind).aim_for(rim);
         if aim == belief.cups[target] {
             return Ok(plan);
         }
         belief.cups[target] = aim;
-        self.planner.plan(runner, target, belief, &self.throw)
+        self.planner.plan(runner, target, belief, cfg)
     }
 
     /// Learns from a watched throw (landing `w.0` seen through the fitted

@@ -137,6 +137,9 @@ pub struct ThrowConfig {
     pub tolerance: f64,
     /// The swing over every joint for cups the arm's swing cannot reach.
     pub long_release: Option<LongRelease>,
+    /// How long after the release instant the hand is to let go (s), once
+    /// its lateness is believed ([`let_go::MARGIN`]).
+    pub let_go_margin: f64,
 }
 
 impl Default for ThrowConfig {
@@ -152,6 +155,7 @@ impl Default for ThrowConfig {
             iterations: 8,
             tolerance: 0.002,
             long_release: Some(LONG_RELEASE),
+            let_go_margin: let_go::MARGIN,
         }
     }
 }
@@ -287,7 +291,8 @@ pub struct ThrowPlan {
     /// (s): the gripper's nominal latency plus the lateness believed.
     pub finger_lead: f64,
     /// The chosen swing's imagined flights let go at other times, its own
-    /// among them (empty for a planner without rollouts): what a late
+    /// among them, once [`ThrowPlanner::probe_let_go`] has imagined them
+    /// (empty before, and for a planner without rollouts): what a late
     /// let-go would have thrown.
     pub probes: Vec<Probe>,
 }
@@ -447,18 +452,17 @@ fn rollout_late(
     Ok((crossing, twin.flight_since(released)))
 }
 
-/// The chosen swing's flights let go at [`let_go::PROBES`] against the
+/// The planned swing's flights let go at [`let_go::PROBES`] against the
 /// plan, and its own (`imagined`), for the watch to tell how late the
 /// hand truly let go.
 fn late_probes(
     twin: &mut Twin,
     runner: &Runner,
     belief: &Belief,
-    swing: &Swing,
+    plan: &ThrowPlan,
     cfg: &ThrowConfig,
-    rim_z: f64,
-    imagined: Option<&ImaginedFlight>,
 ) -> Result<Vec<Probe>> {
+    let (swing, rim_z, imagined) = (&plan.swing, belief.cups[plan.cup].z, plan.imagined.as_ref());
     let probe = |late: f64, f: &ImaginedFlight| {
         f.start_state().map(|start| Probe {
             late,
@@ -475,9 +479,10 @@ fn late_probes(
 }
 
 /// The fingers' lead for a swing: the nominal latency plus the lateness
-/// believed (never before the swing's timing can hold it: at least 0).
+/// believed, less the margin (the twin's hand, late by the whole belief,
+/// then lets go that margin after the release instant).
 fn finger_lead(cfg: &ThrowConfig, belief: &Belief) -> f64 {
-    (cfg.finger_lead + belief.let_go_late).max(0.0)
+    cfg.finger_lead + (belief.let_go_late - cfg.let_go_margin).max(0.0)
 }
 
 /// Runs `swing` in the imagined world from what the robot senses and
@@ -705,7 +710,6 @@ fn plan_with(
     let (miss, scale, aim_offset, imagined) = best.ok_or(Error::NoThrow { cup })?;
     let swing = swing_for(&rim, scale, aim_offset, shape, cfg, &limits, dt)?;
     let s = nominal_release(&swing, belief);
-    let probes = late_probes(twin, runner, belief, &swing, cfg, rim.z, imagined.as_ref())?;
     Ok(ThrowPlan {
         cup,
         kind: shape.kind,
@@ -718,7 +722,7 @@ fn plan_with(
         rollouts,
         imagined,
         finger_lead: finger_lead(cfg, belief),
-        probes,
+        probes: Vec::new(),
     })
 }
 
@@ -728,6 +732,18 @@ pub trait ThrowPlanner {
     fn kind(&self) -> Planner;
     /// Plans a throw of the held ball into `cup`.
     fn plan(&mut self, runner: &Runner, cup: usize, belief: &Belief, cfg: &ThrowConfig) -> Result<ThrowPlan>;
+    /// Imagines `plan`'s swing let go at other times ([`ThrowPlan::probes`])
+    /// for a throw that will be watched; nothing for a planner without a
+    /// model to imagine with.
+    fn probe_let_go(
+        &mut self,
+        _runner: &Runner,
+        _belief: &Belief,
+        _plan: &mut ThrowPlan,
+        _cfg: &ThrowConfig,
+    ) -> Result<()> {
+        Ok(())
+    }
 }
 
 /// The flight model refined by rollouts in the brain's imagined world.
@@ -758,6 +774,17 @@ impl ThrowPlanner for ModelPlanner {
     fn plan(&mut self, runner: &Runner, cup: usize, belief: &Belief, cfg: &ThrowConfig) -> Result<ThrowPlan> {
         plan_throw(runner, &mut self.twin, cup, belief, cfg)
     }
+
+    fn probe_let_go(
+        &mut self,
+        runner: &Runner,
+        belief: &Belief,
+        plan: &mut ThrowPlan,
+        cfg: &ThrowConfig,
+    ) -> Result<()> {
+        plan.probes = late_probes(&mut self.twin, runner, belief, plan, cfg)?;
+        Ok(())
+    }
 }
 
 /// The seed report's planner (drag-free projectile, fixed release timer).
@@ -773,5 +800,39 @@ impl ThrowPlanner for SeedPlanner {
 
     fn plan(&mut self, runner: &Runner, cup: usize, belief: &Belief, cfg: &ThrowConfig) -> Result<ThrowPlan> {
         plan_throw_seed(runner, self.ball, cup, belief, cfg)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn believing(late: f64) -> Belief {
+        Belief {
+            ball_in_ee: Vector3::zeros(),
+            cups: Vec::new(),
+            other_ball: None,
+            latency_ticks: 0,
+            let_go_late: late,
+        }
+    }
+
+    #[test]
+    fn the_fingers_open_earlier_by_what_is_believed_less_the_margin() {
+        let cfg = ThrowConfig::default();
+        // Nothing learned, or less than the margin: the nominal lead.
+        assert_eq!(finger_lead(&cfg, &believing(0.0)), cfg.finger_lead);
+        assert_eq!(finger_lead(&cfg, &believing(0.001)), cfg.finger_lead);
+        let lead = finger_lead(&cfg, &believing(0.006));
+        assert!(
+            (lead - cfg.finger_lead - (0.006 - let_go::MARGIN)).abs() < 1e-12,
+            "{lead}"
+        );
+        let on_the_instant = ThrowConfig {
+            let_go_margin: 0.0,
+            ..ThrowConfig::default()
+        };
+        let lead = finger_lead(&on_the_instant, &believing(0.006));
+        assert!((lead - cfg.finger_lead - 0.006).abs() < 1e-12, "{lead}");
     }
 }
