@@ -76,9 +76,12 @@ pub struct Probe {
 
 /// The lateness the plans probe besides their own (s): the Jaco's 0–10 ms
 /// and some, either side of the belief. Each is a rollout of the whole
-/// throw; three points (and the plan's own) follow the velocity's kink at
-/// the release instant, where the arm turns from speeding up to braking.
-pub const PROBES: [f64; 3] = [-0.004, 0.006, 0.012];
+/// throw; with the plan's own they follow the velocity's kink at the
+/// release instant, where the arm turns from speeding up to braking.
+/// (Three, at −4, 6 and 12 ms, were tried: 1.6 s of CPU a throw against
+/// 2.0 s, but the regulation table's games hit 30/43 from the fourth throw
+/// against 30/36.)
+pub const PROBES: [f64; 4] = [-0.004, 0.004, 0.008, 0.012];
 
 /// `s` flown for `duration` s (never backwards) in steps of about `dt`.
 fn fly(flight: &FlightModel, mut s: BallState, duration: f64, dt: f64) -> BallState {
