@@ -10,10 +10,10 @@
 //! which: the same swing let go later in its imagined world. The
 //! lateness that explains the fitted flight's velocity is learned; the
 //! next swings open the fingers that much earlier (less [`MARGIN`]), and
-//! the imagined hand lets go that much later. Which velocity a lateness gives is what the
-//! brain's own model says of the same swing let go then (its opening
-//! fingers touch the leaving ball for tens of milliseconds, so no
-//! kinematic carry-on would do).
+//! the imagined hand lets go that much later. Which velocity a lateness
+//! gives is what the brain's own model says of the same swing let go then
+//! (its opening fingers touch the leaving ball for tens of milliseconds,
+//! so no kinematic carry-on would do).
 
 use crate::brain::ballistics::{BallState, FlightModel};
 use crate::brain::observe::FlightFit;

@@ -39,7 +39,7 @@ use crate::brain::throw::{
     Belief, ModelPlanner, Planner, SeedPlanner, SwingKind, ThrowConfig, ThrowPlan, ThrowPlanner,
 };
 use crate::brain::timeline::Phase;
-use crate::brain::twin::Twin;
+use crate::brain::twin::{PATH_STEP, Twin};
 use crate::brain::vision::{CupConfig, DetectedCup, PinholeCamera};
 use crate::error::Result;
 use crate::io::{Body, Command, Observation};
@@ -384,7 +384,7 @@ impl<T: ThrowPlanner> Player<T> {
                 log::info!("no cup left within reach");
                 break;
             };
-            let (rim, aimed) = (cups[target], belief.cups[target]);
+            let (rim, aimed, swing) = (cups[target], belief.cups[target], plan.kind);
             self.execute(runner, plan, &belief, log)?;
             let t = log.release_time.unwrap_or(f64::NAN);
             let planned = log.throw.as_ref().map(|p| planned_start(p, &belief));
@@ -397,7 +397,7 @@ impl<T: ThrowPlanner> Player<T> {
                 }
                 None => None,
             };
-            let watched = watched.map(|(w, let_go)| self.learn_from(w, let_go, &aimed, &belief, log));
+            let watched = watched.map(|(w, let_go)| self.learn_from(w, let_go, &aimed, swing, &belief, log));
             log.throws.push(game::ThrowRecord {
                 target,
                 rim: rim.into(),
@@ -405,7 +405,7 @@ impl<T: ThrowPlanner> Player<T> {
                 observed: watched.map(|w| w.0),
                 seen: watched.map(|w| w.1),
                 release_time: t,
-                swing: log.throw.as_ref().map_or(SwingKind::Arm, |p| p.kind),
+                swing,
             });
             // The ball settles, the cup (if hit) is taken away, the ball
             // boy brings the ball back; the arm parks meanwhile.
@@ -432,7 +432,8 @@ impl<T: ThrowPlanner> Player<T> {
         residuals: &game::Residuals,
     ) -> Result<ThrowPlan> {
         let with_margin = self.throw.clone();
-        let (plan, cfg) = match self.plan_aimed_with(runner, target, rim, belief, residuals, &with_margin) {
+        let (mut plan, cfg) = match self.plan_aimed_with(runner, target, rim, belief, residuals, &with_margin)
+        {
             Err(crate::Error::OutOfReach { .. }) if with_margin.let_go_margin > 0.0 => {
                 let none = ThrowConfig {
                     let_go_margin: 0.0,
@@ -445,7 +446,6 @@ impl<T: ThrowPlanner> Player<T> {
             }
             other => (other?, with_margin),
         };
-        let mut plan = plan;
         // Every throw of a game is watched.
         self.planner.probe_let_go(runner, belief, &mut plan, &cfg)?;
         Ok(plan)
@@ -471,8 +471,9 @@ impl<T: ThrowPlanner> Player<T> {
         self.planner.plan(runner, target, belief, cfg)
     }
 
-    /// Learns from a watched throw (landing `w.0` seen through the fitted
-    /// flight `w.2`, its state `let_go` s after the release instant): how late the hand let go, and what is left of the
+    /// Learns from a watched throw of a `kind` swing (landing `w.0` seen
+    /// through the fitted flight `w.2`, its state `let_go` s after the
+    /// release instant): how late the hand let go, and what is left of the
     /// miss once that is accounted for, per metre of throw. Returns the
     /// landing and how the flight was seen.
     fn learn_from(
@@ -480,12 +481,12 @@ impl<T: ThrowPlanner> Player<T> {
         w: ([f64; 2], observe::SeenFlight, observe::FlightFit),
         let_go: f64,
         aimed: &Vector3<f64>,
+        kind: SwingKind,
         belief: &Belief,
         log: &mut BrainLog,
     ) -> ([f64; 2], observe::SeenFlight) {
         let (seen, mut how, fit) = w;
         let flight = &self.knowledge.flight;
-        let kind = log.throw.as_ref().map_or(SwingKind::Arm, |p| p.kind);
         let late = log
             .throw
             .as_ref()
@@ -551,9 +552,6 @@ impl<T: ThrowPlanner> Player<T> {
         Ok(())
     }
 }
-
-/// Ticks of the planned path a second (the brain's own model's step).
-const PATH_STEP: f64 = 1e-3;
 
 /// The ball's state as planned when the hand lets it go, and when that is
 /// after the release instant the swing was timed for (s): where the chosen

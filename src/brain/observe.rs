@@ -246,8 +246,7 @@ impl FlightFit {
 
     /// Where the fitted flight comes down through height `z`.
     pub fn crossing(&self, flight: &FlightModel, z: f64) -> Option<[f64; 2]> {
-        let model = with_drag(flight, self.drag);
-        let (c, _) = model.cross_descending(&self.start, z, 1e-3, 3.0)?;
+        let (c, _) = self.flight(flight).cross_descending(&self.start, z, 1e-3, 3.0)?;
         Some([c.pos.x, c.pos.y])
     }
 }

@@ -288,7 +288,8 @@ pub struct ThrowPlan {
     /// where a fast wrist carries the ball on for some milliseconds.
     pub imagined: Option<ImaginedFlight>,
     /// How long before the release instant the fingers are commanded open
-    /// (s): the gripper's nominal latency plus the lateness believed.
+    /// (s): the gripper's nominal latency plus the lateness believed, less
+    /// the margin.
     pub finger_lead: f64,
     /// The chosen swing's imagined flights let go at other times, its own
     /// among them, once [`ThrowPlanner::probe_let_go`] has imagined them
@@ -421,22 +422,10 @@ pub fn execute_swing(runner: &mut Runner, swing: &Swing, finger_lead: f64) -> Re
 }
 
 /// One rollout of a swing in the brain's imagined world, started from what
-/// the robot senses and believes; returns the imagined rim crossing and
-/// the imagined flight.
+/// the robot senses and believes, its hand letting go `late` s after the
+/// plan expects it to (0 but for the let-go probes); returns the imagined
+/// rim crossing and the imagined flight.
 fn rollout(
-    twin: &mut Twin,
-    runner: &Runner,
-    belief: &Belief,
-    swing: &Swing,
-    cfg: &ThrowConfig,
-    rim_z: f64,
-) -> Result<(Option<Vector3<f64>>, Option<ImaginedFlight>)> {
-    rollout_late(twin, runner, belief, swing, cfg, rim_z, 0.0)
-}
-
-/// [`rollout`] with an imagined hand that lets go `late` s after the
-/// plan expects it to.
-fn rollout_late(
     twin: &mut Twin,
     runner: &Runner,
     belief: &Belief,
@@ -472,7 +461,7 @@ fn late_probes(
     };
     let mut probes: Vec<Probe> = imagined.and_then(|f| probe(0.0, f)).into_iter().collect();
     for late in let_go::PROBES {
-        let (_, flight) = rollout_late(twin, runner, belief, swing, cfg, rim_z, late)?;
+        let (_, flight) = rollout(twin, runner, belief, swing, cfg, rim_z, late)?;
         probes.extend(flight.as_ref().and_then(|f| probe(late, f)));
     }
     Ok(probes)
@@ -687,7 +676,7 @@ fn plan_with(
         }
         let swing = swing_for(&rim, scale, aim_offset, shape, cfg, &limits, dt)?;
         rollouts += 1;
-        let (crossing, flight) = rollout(twin, runner, belief, &swing, cfg, rim.z)?;
+        let (crossing, flight) = rollout(twin, runner, belief, &swing, cfg, rim.z, 0.0)?;
         let Some(c) = crossing else {
             scale *= 1.02;
             continue;
