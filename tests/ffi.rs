@@ -171,5 +171,8 @@ fn state_cannot_be_copied_between_different_layouts() {
         Simulation::new(beerpong::plant::world_model(BallKind::Seed, Default::default()).unwrap()).unwrap();
     let err = small.copy_state_from(&big).unwrap_err();
     assert!(matches!(err, Error::LayoutMismatch { .. }), "{err:?}");
+    // Nor a model's values: MuJoCo would free the destination.
+    let err = small.copy_from(&big).unwrap_err();
+    assert!(matches!(err, Error::LayoutMismatch { .. }), "{err:?}");
     small.step().expect("still usable");
 }

@@ -175,6 +175,30 @@ fn model_and_simulation_clone_independently() {
 }
 
 #[test]
+fn a_scene_copied_in_place_steps_on_as_its_original_bit_for_bit() {
+    let mut a = Scene::load(BallKind::Seed).unwrap();
+    let mut b = Scene::load(BallKind::Seed).unwrap();
+    // The original holds a ball (the weld and the held ball's collision
+    // masks are model values); the copy has stepped elsewhere.
+    let grip = a.sim.site_pose(a.ids.grip).translation.vector;
+    a.place_ball(0, grip).unwrap();
+    a.attach_ball(0).unwrap();
+    a.sim.step_n(20).unwrap();
+    b.sim.step_n(50).unwrap();
+    b.copy_from(&a).unwrap();
+    for s in [&mut a, &mut b] {
+        s.sim.step_n(30).unwrap();
+        assert_eq!(s.held_ball(), Some(0));
+        s.release_ball(0).unwrap();
+        s.sim.step_n(200).unwrap();
+    }
+    assert_eq!(a.sim.qpos(), b.sim.qpos());
+    assert_eq!(a.sim.qvel(), b.sim.qvel());
+    assert_eq!(a.sim.time(), b.sim.time());
+    assert!(b.held_ball().is_none());
+}
+
+#[test]
 fn types_are_send_and_sync() {
     fn assert_send_sync<T: Send + Sync>() {}
     assert_send_sync::<Model>();

@@ -153,7 +153,7 @@ impl Trajectory {
 
 /// Position loop around the velocity servos: v = q̇_d + Kp e + Ki ∫e. The
 /// integral removes the servos' droop under gravity.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct JointController {
     pub kp: f64,
     pub ki: f64,

@@ -20,6 +20,7 @@ pub mod perception;
 pub mod pick;
 pub mod rack;
 pub mod reach;
+pub mod rollout;
 pub mod runner;
 pub mod throw;
 pub mod timeline;

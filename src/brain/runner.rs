@@ -36,6 +36,22 @@ pub struct Runner<'a> {
     pub timeline: Timeline,
 }
 
+/// Everything a runner keeps but its body: what another body in the same
+/// state (a twin restored from a snapshot) needs to go on identically.
+#[derive(Debug, Clone)]
+pub struct Memory {
+    limits: Limits,
+    controller: JointController,
+    stats: TrackingStats,
+    fingers: [f64; 3],
+    hold: Joints,
+    last_velocity: Joints,
+    recent: std::collections::VecDeque<Command>,
+    latency_ticks: usize,
+    desired: std::collections::VecDeque<Joints>,
+    timeline: Timeline,
+}
+
 /// How many past commands the runner keeps.
 const RECENT: usize = 32;
 
@@ -55,6 +71,65 @@ impl<'a> Runner<'a> {
             latency_ticks: 0,
             desired: std::collections::VecDeque::with_capacity(RECENT),
             timeline: Timeline::default(),
+        }
+    }
+
+    /// What it remembers, to [`Runner::resume`] from.
+    pub fn memory(&self) -> Memory {
+        let Runner {
+            body: _,
+            limits,
+            controller,
+            stats,
+            fingers,
+            hold,
+            last_velocity,
+            recent,
+            latency_ticks,
+            desired,
+            timeline,
+        } = self;
+        Memory {
+            limits: *limits,
+            controller: controller.clone(),
+            stats: *stats,
+            fingers: *fingers,
+            hold: *hold,
+            last_velocity: *last_velocity,
+            recent: recent.clone(),
+            latency_ticks: *latency_ticks,
+            desired: desired.clone(),
+            timeline: timeline.clone(),
+        }
+    }
+
+    /// Goes on with `body` as it went on when it remembered `memory`: the
+    /// body must be in the state it was in then.
+    pub fn resume(body: &'a mut dyn Body, memory: Memory) -> Runner<'a> {
+        let Memory {
+            limits,
+            controller,
+            stats,
+            fingers,
+            hold,
+            last_velocity,
+            recent,
+            latency_ticks,
+            desired,
+            timeline,
+        } = memory;
+        Runner {
+            body,
+            limits,
+            controller,
+            stats,
+            fingers,
+            hold,
+            last_velocity,
+            recent,
+            latency_ticks,
+            desired,
+            timeline,
         }
     }
 

@@ -21,11 +21,11 @@ use crate::brain::kinematics::{self, Joints};
 use crate::brain::knowledge;
 use crate::brain::let_go::{self, Probe};
 use crate::brain::limits::Limits;
+use crate::brain::rollout::Imagination;
 use crate::brain::runner::{FINGERS_OPEN, Runner};
 use crate::brain::timeline::Phase;
-use crate::brain::twin::{ImaginedFlight, Twin, TwinStart};
+use crate::brain::twin::{ImaginedFlight, Twin};
 use crate::error::{Error, LimitKind, Result, Unreachable};
-use crate::io::Command;
 use crate::plant::{BallKind, check_cup};
 use nalgebra::{Isometry3, Point3, Vector3, Vector6};
 
@@ -161,12 +161,17 @@ impl Default for ThrowConfig {
 }
 
 /// A swing: rest at `wind_up`, constant acceleration to the release state,
-/// constant deceleration to rest after it.
+/// constant deceleration to rest after it; the base may turn a little
+/// further on the way (`aim`: the aim's correction once the arm is wound up).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Swing {
     pub wind_up: Joints,
     pub release: Joints,
     pub release_qd: Joints,
+    /// How much further (rad) the base turns by the release, in a smooth
+    /// step over the acceleration (at rest at both of its ends); included in
+    /// `release`.
+    pub aim: f64,
     /// Steps of acceleration, then of coasting at the release speed
     /// (release after the last), then of deceleration.
     pub accel_steps: usize,
@@ -185,14 +190,70 @@ impl Swing {
         accel_fraction: f64,
         dt: f64,
     ) -> Result<Swing> {
-        let mut t: f64 = 0.0;
-        for (i, qd) in release_qd.iter().map(|v| v.abs()).enumerate() {
-            limits.check(i, LimitKind::Speed, qd)?;
-            t = t.max(qd / (accel_fraction * limits.accel[i]));
-        }
-        let steps = (t / dt).ceil().max(1.0) as usize;
+        let steps = accel_steps(&release_qd, limits, accel_fraction, dt)?;
         let tt = steps as f64 * dt;
         let wind_up: Joints = std::array::from_fn(|i| release[i] - release_qd[i] * tt / 2.0);
+        Swing::checked(wind_up, release, release_qd, 0.0, steps, limits, dt)
+    }
+
+    /// The swing from rest at `wind_up` through `release` at `release_qd`
+    /// (its base turned `aim` further by then), accelerating as that
+    /// needs: the swings a plan compares from one wind-up, faster or slower
+    /// through the same release pose. `release` − `wind_up` must lie along
+    /// `release_qd` (as a [`Swing::new`]'s do). Refused if it breaks a
+    /// speed, acceleration or range limit.
+    pub fn from_wind_up(
+        wind_up: Joints,
+        release: Joints,
+        release_qd: Joints,
+        aim: f64,
+        limits: &Limits,
+        dt: f64,
+    ) -> Result<Swing> {
+        // The fastest joint sets the time: from rest, constant acceleration
+        // covers the distance at half the release speed.
+        let b = (0..6)
+            .max_by(|&i, &j| release_qd[i].abs().total_cmp(&release_qd[j].abs()))
+            .unwrap_or(0);
+        let t = 2.0 * (release[b] - wind_up[b]) / release_qd[b];
+        if !(t.is_finite() && t > 0.0) {
+            return Err(Error::Limit {
+                joint: b + 1,
+                kind: LimitKind::Speed,
+                value: release_qd[b],
+                limit: limits.speed[b],
+            });
+        }
+        let steps = (t / dt).round().max(1.0) as usize;
+        let tt = steps as f64 * dt;
+        for (i, qd) in release_qd.iter().map(|v| v.abs()).enumerate() {
+            limits.check(i, LimitKind::Speed, qd)?;
+            limits.check(i, LimitKind::Acceleration, qd / tt)?;
+        }
+        let mut release: Joints = std::array::from_fn(|i| wind_up[i] + release_qd[i] * tt / 2.0);
+        release[0] += aim;
+        // The smooth step's peak speed and acceleration come on top of the
+        // base's own (bounds: 1.5 a / T and 6 a / T²).
+        limits.check(0, LimitKind::Speed, release_qd[0].abs() + 1.5 * aim.abs() / tt)?;
+        limits.check(
+            0,
+            LimitKind::Acceleration,
+            release_qd[0].abs() / tt + 6.0 * aim.abs() / (tt * tt),
+        )?;
+        Swing::checked(wind_up, release, release_qd, aim, steps, limits, dt)
+    }
+
+    /// The swing between these states, its ends checked against the ranges.
+    fn checked(
+        wind_up: Joints,
+        release: Joints,
+        release_qd: Joints,
+        aim: f64,
+        steps: usize,
+        limits: &Limits,
+        dt: f64,
+    ) -> Result<Swing> {
+        let tt = steps as f64 * dt;
         let end: Joints = std::array::from_fn(|i| release[i] + release_qd[i] * tt / 2.0);
         for i in 0..6 {
             limits.check_position(i, wind_up[i])?;
@@ -202,6 +263,7 @@ impl Swing {
             wind_up,
             release,
             release_qd,
+            aim,
             accel_steps: steps,
             coast_steps: 0,
             decel_steps: steps,
@@ -231,12 +293,16 @@ impl Swing {
         let tt = self.duration();
         let t = (k as f64 * self.dt).min(tt);
         let coast = (k as f64 * self.dt - tt).max(0.0);
-        (
-            std::array::from_fn(|i| {
-                self.wind_up[i] + 0.5 * self.release_qd[i] / tt * t * t + self.release_qd[i] * coast
-            }),
-            std::array::from_fn(|i| self.release_qd[i] * t / tt),
-        )
+        let mut q: Joints = std::array::from_fn(|i| {
+            self.wind_up[i] + 0.5 * self.release_qd[i] / tt * t * t + self.release_qd[i] * coast
+        });
+        let mut qd: Joints = std::array::from_fn(|i| self.release_qd[i] * t / tt);
+        if self.aim != 0.0 {
+            let tau = t / tt;
+            q[0] += self.aim * tau * tau * (3.0 - 2.0 * tau);
+            qd[0] += self.aim * 6.0 * tau * (1.0 - tau) / tt;
+        }
+        (q, qd)
     }
 
     /// Desired state `k` steps into the deceleration phase.
@@ -248,6 +314,17 @@ impl Swing {
             std::array::from_fn(|i| self.release_qd[i] * (1.0 - t / tt)),
         )
     }
+}
+
+/// Steps of a swing's acceleration to `release_qd`: the slowest joint's at
+/// `accel_fraction` of its limit; refused if a speed breaks its limit.
+fn accel_steps(release_qd: &Joints, limits: &Limits, accel_fraction: f64, dt: f64) -> Result<usize> {
+    let mut t: f64 = 0.0;
+    for (i, qd) in release_qd.iter().map(|v| v.abs()).enumerate() {
+        limits.check(i, LimitKind::Speed, qd)?;
+        t = t.max(qd / (accel_fraction * limits.accel[i]));
+    }
+    Ok((t / dt).ceil().max(1.0) as usize)
 }
 
 /// What the robot believes about the ball it holds and the other balls.
@@ -397,9 +474,20 @@ const WIND_UP_HOLD: f64 = 0.05;
 /// reached: the fingers, opened the gripper's nominal latency before, let go
 /// then (the world decides exactly when they do).
 pub fn execute_swing(runner: &mut Runner, swing: &Swing, finger_lead: f64) -> Result<f64> {
+    wind_up(runner, swing)?;
+    swing_through(runner, swing, finger_lead)
+}
+
+/// The move to the swing's wind-up, and the hold there.
+pub(crate) fn wind_up(runner: &mut Runner, swing: &Swing) -> Result<()> {
     runner.enter(Phase::WindUp);
     runner.move_to(swing.wind_up, WIND_UP_SPEED)?;
-    runner.wait(WIND_UP_HOLD)?;
+    runner.wait(WIND_UP_HOLD)
+}
+
+/// The swing from its wind-up: accelerate, release, decelerate; returns
+/// the release instant.
+pub(crate) fn swing_through(runner: &mut Runner, swing: &Swing, finger_lead: f64) -> Result<f64> {
     runner.enter(Phase::Swing);
     let lead = (finger_lead / swing.dt).round() as usize;
     let total = swing.accel_steps + swing.coast_steps;
@@ -421,31 +509,12 @@ pub fn execute_swing(runner: &mut Runner, swing: &Swing, finger_lead: f64) -> Re
     Ok(t_release)
 }
 
-/// One rollout of a swing in the brain's imagined world, started from what
-/// the robot senses and believes, its hand letting go `late` s after the
-/// plan expects it to (0 but for the let-go probes); returns the imagined
-/// rim crossing and the imagined flight.
-fn rollout(
-    twin: &mut Twin,
-    runner: &Runner,
-    belief: &Belief,
-    swing: &Swing,
-    cfg: &ThrowConfig,
-    rim_z: f64,
-    late: f64,
-) -> Result<(Option<Vector3<f64>>, Option<ImaginedFlight>)> {
-    twin.expect_let_go_late(belief.let_go_late + late);
-    let released = imagine_swing(twin, runner, belief, swing, finger_lead(cfg, belief))?;
-    let still = Command::hold(FINGERS_OPEN);
-    let crossing = twin.fly_to(rim_z, 3.0, &still)?;
-    Ok((crossing, twin.flight_since(released)))
-}
-
 /// The planned swing's flights let go at [`let_go::PROBES`] against the
 /// plan, and its own (`imagined`), for the watch to tell how late the
-/// hand truly let go.
+/// hand truly let go. The probes differ only from the fingers' opening
+/// on: they start from the plan's imagined wind-up.
 fn late_probes(
-    twin: &mut Twin,
+    imagination: &mut Imagination,
     runner: &Runner,
     belief: &Belief,
     plan: &ThrowPlan,
@@ -460,8 +529,9 @@ fn late_probes(
         })
     };
     let mut probes: Vec<Probe> = imagined.and_then(|f| probe(0.0, f)).into_iter().collect();
+    let lead = finger_lead(cfg, belief);
     for late in let_go::PROBES {
-        let (_, flight) = rollout(twin, runner, belief, swing, cfg, rim_z, late)?;
+        let (_, flight) = imagination.rollout(runner, belief, swing, lead, rim_z, late)?;
         probes.extend(flight.as_ref().and_then(|f| probe(late, f)));
     }
     Ok(probes)
@@ -472,26 +542,6 @@ fn late_probes(
 /// then lets go that margin after the release instant).
 fn finger_lead(cfg: &ThrowConfig, belief: &Belief) -> f64 {
     cfg.finger_lead + (belief.let_go_late - cfg.let_go_margin).max(0.0)
-}
-
-/// Runs `swing` in the imagined world from what the robot senses and
-/// believes; returns the imagined release instant.
-fn imagine_swing(twin: &mut Twin, runner: &Runner, belief: &Belief, swing: &Swing, lead: f64) -> Result<f64> {
-    twin.reset(&TwinStart {
-        observation: runner.sense(),
-        ball_in_ee: belief.ball_in_ee,
-        other_ball: belief.other_ball,
-        last_command: runner.last_command(),
-        latency_ticks: belief.latency_ticks,
-        in_flight: runner.recent_commands(belief.latency_ticks + 1),
-    })?;
-    let (hold, fingers, controller) = (runner.hold, runner.fingers, runner.controller.clone());
-    let mut r = Runner::new(twin, runner.limits);
-    r.controller = controller;
-    r.latency_ticks = belief.latency_ticks;
-    r.hold = hold;
-    r.fingers = fingers;
-    execute_swing(&mut r, swing, lead)
 }
 
 /// Which planner throws.
@@ -578,7 +628,7 @@ pub fn plan_throw_seed(
 /// both, the error gives the long swing's numbers.
 pub fn plan_throw(
     runner: &Runner,
-    twin: &mut Twin,
+    imagination: &mut Imagination,
     cup: usize,
     belief: &Belief,
     cfg: &ThrowConfig,
@@ -586,7 +636,7 @@ pub fn plan_throw(
     check_cup(cup, belief.cups.len())?;
     let mut out_of_reach = None;
     for shape in SwingShape::all(cfg, &runner.limits) {
-        match plan_with(runner, twin, cup, belief, cfg, &shape) {
+        match plan_with(runner, imagination, cup, belief, cfg, &shape) {
             Err(e @ Error::OutOfReach { .. }) => out_of_reach = Some(e),
             other => return other,
         }
@@ -597,122 +647,263 @@ pub fn plan_throw(
 /// [`plan_throw`] with one swing shape.
 fn plan_with(
     runner: &Runner,
-    twin: &mut Twin,
+    imagination: &mut Imagination,
     cup: usize,
     belief: &Belief,
     cfg: &ThrowConfig,
     shape: &SwingShape,
 ) -> Result<ThrowPlan> {
-    let kind = twin.scene().ball_kind;
-    let rim = belief.cups[cup];
-    let flight = knowledge::flight_model(kind);
-    let limits = runner.limits;
-    let dt = runner.period();
-    let dir = Vector3::new(rim.x, rim.y, 0.0).normalize();
-    let lateral = Vector3::new(-dir.y, dir.x, 0.0);
-    // Range along the throw direction for a swing, in the flight model.
-    let model_range = |scale: f64| -> Result<Option<f64>> {
-        let swing = swing_for(&rim, scale, 0.0, shape, cfg, &limits, dt)?;
-        let s = nominal_release(&swing, belief);
-        Ok(flight
-            .cross_descending(&s, rim.z, dt, 3.0)
-            .map(|(c, _)| (c.pos - rim).dot(&dir)))
+    let aiming = Aiming {
+        cup,
+        rim: belief.cups[cup],
+        shape,
+        cfg,
+        limits: runner.limits,
+        dt: runner.period(),
+        belief,
+        flight: knowledge::flight_model(imagination.twin().scene().ball_kind),
     };
-    // Stage 1: bisection on the speed scale in the flight model.
-    let (mut lo, mut hi) = (0.3, 1.0);
-    let top = model_range(hi)?.ok_or(Error::NoThrow { cup })?;
-    if top < 0.0 {
-        let swing = swing_for(&rim, 1.0, 0.0, shape, cfg, &limits, dt)?;
-        let fastest = nominal_release(&swing, belief);
-        return Err(Error::OutOfReach {
-            cup,
-            needed: needed_speed(&flight, &fastest, &rim, &dir, dt).unwrap_or(f64::INFINITY),
-            available: fastest.vel.norm(),
-            speed_fraction: cfg.speed_fraction,
-            short: Some(-top),
-        });
-    }
-    for _ in 0..40 {
-        let mid = 0.5 * (lo + hi);
-        match model_range(mid)? {
-            Some(r) if r >= 0.0 => hi = mid,
-            _ => lo = mid,
-        }
-    }
-    let mut scale = hi;
-    let mut aim_offset = 0.0;
-    // Sensitivity of the range to the scale, from the flight model (the
-    // rollouts are too close together to difference reliably).
-    let slope = {
-        let h = 0.01;
-        match (model_range(scale - h)?, model_range(scale)?) {
-            (Some(a), Some(b)) if b > a => (b - a) / h,
-            _ => 4.0,
-        }
-    };
-    // Stage 2: Newton steps on the rollouts in the copy of the simulation,
-    // keeping the best.
-    let mut best: Option<(f64, f64, f64, Option<ImaginedFlight>)> = None;
-    let mut rollouts = 0;
-    // A Newton step past the fastest swing is tried at the fastest first: a
-    // step can overshoot; only a fastest swing that still falls short makes
-    // the cup out of reach.
-    let mut tried_fastest = false;
-    for _ in 0..cfg.iterations {
-        if scale > 1.0 + 1e-9 && !tried_fastest {
-            (scale, tried_fastest) = (1.0, true);
-        }
-        if scale > 1.0 + 1e-9 {
-            // The release speed is linear in the swing's scale.
-            let fastest = swing_for(&rim, 1.0, aim_offset, shape, cfg, &limits, dt)?;
-            let available = nominal_release(&fastest, belief).vel.norm();
-            return Err(Error::OutOfReach {
-                cup,
-                needed: scale * available,
-                available,
-                speed_fraction: cfg.speed_fraction,
-                short: None,
-            });
-        }
-        let swing = swing_for(&rim, scale, aim_offset, shape, cfg, &limits, dt)?;
-        rollouts += 1;
-        let (crossing, flight) = rollout(twin, runner, belief, &swing, cfg, rim.z, 0.0)?;
-        let Some(c) = crossing else {
-            scale *= 1.02;
-            continue;
-        };
-        let d = c - rim;
-        let (along, side) = (d.dot(&dir), d.dot(&lateral));
-        let miss = along.hypot(side);
-        log::debug!(
-            "rollout {rollouts}: scale {scale:.5} aim {aim_offset:.5} -> along {along:.4} side {side:.4}"
-        );
-        if best.as_ref().is_none_or(|(m, ..)| miss < *m) {
-            best = Some((miss, scale, aim_offset, flight));
-        }
-        if miss < cfg.tolerance {
-            break;
-        }
-        scale -= along / slope;
-        aim_offset -= side / rim.xy().norm();
-    }
-    let (miss, scale, aim_offset, imagined) = best.ok_or(Error::NoThrow { cup })?;
-    let swing = swing_for(&rim, scale, aim_offset, shape, cfg, &limits, dt)?;
-    let s = nominal_release(&swing, belief);
+    let scale = aiming.scale_in_flight_model()?;
+    let first = aiming.swing_for(scale, 0.0)?;
+    let refined = aiming.refine(imagination, runner, first, scale)?;
+    let s = nominal_release(&refined.swing, belief);
     Ok(ThrowPlan {
         cup,
         kind: shape.kind,
-        swing,
-        scale,
-        aim_offset,
+        swing: refined.swing,
+        scale: refined.scale,
+        aim_offset: refined.aim_offset,
         release_pos: s.pos,
         release_vel: s.vel,
-        predicted_miss: miss,
-        rollouts,
-        imagined,
+        predicted_miss: refined.miss,
+        rollouts: refined.rollouts,
+        imagined: refined.imagined,
         finger_lead: finger_lead(cfg, belief),
         probes: Vec::new(),
     })
+}
+
+/// One cup, one swing shape: what [`plan_with`]'s stages share.
+struct Aiming<'a> {
+    cup: usize,
+    rim: Vector3<f64>,
+    shape: &'a SwingShape,
+    cfg: &'a ThrowConfig,
+    limits: Limits,
+    dt: f64,
+    belief: &'a Belief,
+    flight: FlightModel,
+}
+
+/// The wind-up and release poses that a plan's swings share, and the aim
+/// offset they were posed for.
+struct Anchor {
+    wind_up: Joints,
+    release: Joints,
+    aim: f64,
+}
+
+impl Anchor {
+    fn of(swing: &Swing, aim: f64) -> Anchor {
+        Anchor {
+            wind_up: swing.wind_up,
+            release: swing.release,
+            aim,
+        }
+    }
+}
+
+/// The best swing the rollouts found.
+struct Refined {
+    swing: Swing,
+    scale: f64,
+    aim_offset: f64,
+    miss: f64,
+    imagined: Option<ImaginedFlight>,
+    rollouts: usize,
+}
+
+impl Aiming<'_> {
+    /// The horizontal direction to the cup, and its left.
+    fn axes(&self) -> (Vector3<f64>, Vector3<f64>) {
+        let dir = Vector3::new(self.rim.x, self.rim.y, 0.0).normalize();
+        (dir, Vector3::new(-dir.y, dir.x, 0.0))
+    }
+
+    /// The shape's swing at `scale` through its release pose, turned
+    /// `aim_offset` further.
+    fn swing_for(&self, scale: f64, aim_offset: f64) -> Result<Swing> {
+        swing_for(
+            &self.rim,
+            scale,
+            aim_offset,
+            self.shape,
+            self.cfg,
+            &self.limits,
+            self.dt,
+        )
+    }
+
+    /// The shape's swing at `scale` from `anchor`'s wind-up through its
+    /// release pose, its base turning `aim_offset` further on the way.
+    fn swing_from(&self, anchor: &Anchor, scale: f64, aim_offset: f64) -> Result<Swing> {
+        let qd = self.shape.rate.map(|v| scale * self.shape.fraction * v);
+        let aim = aim_offset - anchor.aim;
+        Swing::from_wind_up(anchor.wind_up, anchor.release, qd, aim, &self.limits, self.dt)
+    }
+
+    /// Range along the throw direction past the rim of `swing`'s nominal
+    /// release, in the flight model.
+    fn model_range(&self, swing: &Swing) -> Option<f64> {
+        let s = nominal_release(swing, self.belief);
+        let dir = self.axes().0;
+        self.flight
+            .cross_descending(&s, self.rim.z, self.dt, 3.0)
+            .map(|(c, _)| (c.pos - self.rim).dot(&dir))
+    }
+
+    /// Stage 1: the scale whose swing the flight model lands on the rim,
+    /// by bisection; out of reach if the fastest falls short.
+    fn scale_in_flight_model(&self) -> Result<f64> {
+        let (mut lo, mut hi) = (0.3, 1.0);
+        let fastest = self.swing_for(hi, 0.0)?;
+        let top = self
+            .model_range(&fastest)
+            .ok_or(Error::NoThrow { cup: self.cup })?;
+        if top < 0.0 {
+            let s = nominal_release(&fastest, self.belief);
+            let dir = self.axes().0;
+            return Err(Error::OutOfReach {
+                cup: self.cup,
+                needed: needed_speed(&self.flight, &s, &self.rim, &dir, self.dt).unwrap_or(f64::INFINITY),
+                available: s.vel.norm(),
+                speed_fraction: self.cfg.speed_fraction,
+                short: Some(-top),
+            });
+        }
+        for _ in 0..40 {
+            let mid = 0.5 * (lo + hi);
+            match self.model_range(&self.swing_for(mid, 0.0)?) {
+                Some(r) if r >= 0.0 => hi = mid,
+                _ => lo = mid,
+            }
+        }
+        Ok(hi)
+    }
+
+    /// Sensitivity of the range to the scale of swings from `wind_up`, in
+    /// the flight model (the rollouts are too close together to difference
+    /// reliably).
+    fn slope(&self, anchor: &Anchor, scale: f64) -> Result<f64> {
+        let h = 0.01;
+        let range =
+            |s: f64| -> Result<Option<f64>> { Ok(self.model_range(&self.swing_from(anchor, s, 0.0)?)) };
+        Ok(match (range(scale - h)?, range(scale)?) {
+            (Some(a), Some(b)) if b > a => (b - a) / h,
+            _ => 4.0,
+        })
+    }
+
+    /// Stage 2: Newton steps on rollouts in the imagined world from
+    /// `first` (the flight model's swing at `scale`), keeping the best.
+    /// Every swing tried starts from `first`'s wind-up (a larger scale
+    /// releases further along, a turn of the aim turns the base on the
+    /// way), so the imagined move there is imagined once ([`Imagination`]
+    /// keeps it): each rollout after the first costs a fifth of one.
+    fn refine(
+        &self,
+        imagination: &mut Imagination,
+        runner: &Runner,
+        first: Swing,
+        mut scale: f64,
+    ) -> Result<Refined> {
+        let (dir, lateral) = self.axes();
+        let mut anchor = Anchor::of(&first, 0.0);
+        let slope = self.slope(&anchor, scale)?;
+        let lead = finger_lead(self.cfg, self.belief);
+        let mut aim_offset = 0.0;
+        let mut best: Option<Refined> = None;
+        let mut rollouts = 0;
+        // A Newton step past the fastest swing is tried at the fastest first:
+        // a step can overshoot; only a fastest swing that still falls short
+        // makes the cup out of reach.
+        let mut tried_fastest = false;
+        for _ in 0..self.cfg.iterations {
+            if scale > 1.0 + 1e-9 && !tried_fastest {
+                (scale, tried_fastest) = (1.0, true);
+            }
+            if scale > 1.0 + 1e-9 {
+                return Err(self.out_of_reach(scale, aim_offset));
+            }
+            let swing = match rollouts {
+                0 => first.clone(),
+                _ => self.swing_near(&mut anchor, scale, aim_offset)?,
+            };
+            rollouts += 1;
+            let (crossing, flight) =
+                imagination.rollout(runner, self.belief, &swing, lead, self.rim.z, 0.0)?;
+            let Some(c) = crossing else {
+                scale *= 1.02;
+                continue;
+            };
+            let d = c - self.rim;
+            let (along, side) = (d.dot(&dir), d.dot(&lateral));
+            let miss = along.hypot(side);
+            log::debug!(
+                "rollout {rollouts}: scale {scale:.5} aim {aim_offset:.5} -> along {along:.4} side {side:.4}"
+            );
+            if best.as_ref().is_none_or(|b| miss < b.miss) {
+                best = Some(Refined {
+                    swing,
+                    scale,
+                    aim_offset,
+                    miss,
+                    imagined: flight,
+                    rollouts: 0,
+                });
+            }
+            if miss < self.cfg.tolerance {
+                break;
+            }
+            scale -= along / slope;
+            aim_offset -= side / self.rim.xy().norm();
+        }
+        let best = best.ok_or(Error::NoThrow { cup: self.cup })?;
+        Ok(Refined { rollouts, ..best })
+    }
+
+    /// The swing at `scale` and `aim_offset` from `anchor`'s wind-up, or,
+    /// where that would break a limit (a long swing's first rollout can be
+    /// centimetres to the side, and turning the base that much further on
+    /// the way accelerates it past its limit), the shape's own swing, which
+    /// becomes the anchor (its wind-up imagined afresh, once).
+    fn swing_near(&self, anchor: &mut Anchor, scale: f64, aim_offset: f64) -> Result<Swing> {
+        match self.swing_from(anchor, scale, aim_offset) {
+            Err(e @ (Error::Limit { .. } | Error::JointRange { .. })) => {
+                log::debug!("a new wind-up for scale {scale:.5} aim {aim_offset:.5}: {e}");
+                let swing = self.swing_for(scale, aim_offset)?;
+                *anchor = Anchor::of(&swing, aim_offset);
+                Ok(swing)
+            }
+            other => other,
+        }
+    }
+
+    /// The cup is out of reach: it needs `scale` of the fastest swing.
+    fn out_of_reach(&self, scale: f64, aim_offset: f64) -> Error {
+        // The release speed is linear in the swing's scale.
+        let available = self
+            .swing_for(1.0, aim_offset)
+            .map(|fastest| nominal_release(&fastest, self.belief).vel.norm())
+            .unwrap_or(f64::NAN);
+        Error::OutOfReach {
+            cup: self.cup,
+            needed: scale * available,
+            available,
+            speed_fraction: self.cfg.speed_fraction,
+            short: None,
+        }
+    }
 }
 
 /// A way of planning a throw from what the brain senses and believes.
@@ -738,7 +929,7 @@ pub trait ThrowPlanner {
 /// The flight model refined by rollouts in the brain's imagined world.
 #[derive(Debug)]
 pub struct ModelPlanner {
-    twin: Twin,
+    imagination: Imagination,
 }
 
 impl ModelPlanner {
@@ -750,7 +941,7 @@ impl ModelPlanner {
     /// Loads the brain's own model on `table` for the rollouts.
     pub fn on(ball: BallKind, table: crate::layout::Table) -> Result<ModelPlanner> {
         Ok(ModelPlanner {
-            twin: Twin::for_table(ball, table)?,
+            imagination: Imagination::new(Twin::for_table(ball, table)?),
         })
     }
 }
@@ -761,7 +952,7 @@ impl ThrowPlanner for ModelPlanner {
     }
 
     fn plan(&mut self, runner: &Runner, cup: usize, belief: &Belief, cfg: &ThrowConfig) -> Result<ThrowPlan> {
-        plan_throw(runner, &mut self.twin, cup, belief, cfg)
+        plan_throw(runner, &mut self.imagination, cup, belief, cfg)
     }
 
     fn probe_let_go(
@@ -771,7 +962,7 @@ impl ThrowPlanner for ModelPlanner {
         plan: &mut ThrowPlan,
         cfg: &ThrowConfig,
     ) -> Result<()> {
-        plan.probes = late_probes(&mut self.twin, runner, belief, plan, cfg)?;
+        plan.probes = late_probes(&mut self.imagination, runner, belief, plan, cfg)?;
         Ok(())
     }
 }
@@ -795,6 +986,9 @@ impl ThrowPlanner for SeedPlanner {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::brain::runner::FINGERS_CLOSED;
+    use crate::brain::twin::TwinStart;
+    use crate::io::{Body, Command, Observation};
 
     fn believing(late: f64) -> Belief {
         Belief {
@@ -823,5 +1017,80 @@ mod tests {
         };
         let lead = finger_lead(&on_the_instant, &believing(0.006));
         assert!((lead - cfg.finger_lead - 0.006).abs() < 1e-12, "{lead}");
+    }
+
+    #[test]
+    fn rollouts_from_the_kept_wind_up_are_the_replays_they_replace() -> Result<()> {
+        let knowledge = knowledge::Knowledge::load(BallKind::Seed)?;
+        let belief = Belief {
+            ball_in_ee: kinematics::grip_in_ee(),
+            cups: knowledge.rack.clone(),
+            latency_ticks: 8,
+            let_go_late: 0.003,
+            ..believing(0.0)
+        };
+        // A second twin stands in for the robot's body: parked, holding the
+        // ball where the belief says.
+        let mut body = Twin::load(BallKind::Seed)?;
+        let parked = Observation {
+            q: knowledge::PARK_POSE,
+            ..body.observe()
+        };
+        body.reset(&TwinStart {
+            observation: parked,
+            ball_in_ee: belief.ball_in_ee,
+            other_ball: None,
+            last_command: Command::hold(FINGERS_CLOSED),
+            latency_ticks: belief.latency_ticks,
+            in_flight: Vec::new(),
+        })?;
+        let mut runner = Runner::new(&mut body, knowledge.limits);
+        runner.fingers = FINGERS_CLOSED;
+        runner.wait(0.02)?;
+        let cfg = ThrowConfig::default();
+        let mut imagination = Imagination::new(Twin::load(BallKind::Seed)?);
+        let shape = SwingShape::arm(&cfg, &knowledge.limits);
+        let swing = swing_for(
+            &belief.cups[4],
+            0.9,
+            0.0,
+            &shape,
+            &cfg,
+            &knowledge.limits,
+            runner.period(),
+        )?;
+        let (lead, rim_z) = (finger_lead(&cfg, &belief), belief.cups[4].z);
+        let (_, imagined) = imagination.rollout(&runner, &belief, &swing, lead, rim_z, 0.0)?;
+        let plan = ThrowPlan {
+            cup: 4,
+            kind: shape.kind,
+            swing: swing.clone(),
+            scale: 0.9,
+            aim_offset: 0.0,
+            release_pos: Vector3::zeros(),
+            release_vel: Vector3::zeros(),
+            predicted_miss: 0.0,
+            rollouts: 1,
+            imagined,
+            finger_lead: finger_lead(&cfg, &belief),
+            probes: Vec::new(),
+        };
+        let probes = late_probes(&mut imagination, &runner, &belief, &plan, &cfg)?;
+        assert_eq!(probes.len(), 1 + let_go::PROBES.len());
+        for (probe, late) in probes[1..].iter().zip(let_go::PROBES) {
+            // A fresh imagination replays the wind-up.
+            let mut fresh = Imagination::new(Twin::load(BallKind::Seed)?);
+            let (_, replayed) = fresh.rollout(&runner, &belief, &swing, lead, rim_z, late)?;
+            let replayed = replayed.expect("the replayed probe flies");
+            // Bit for bit: the snapshot is the state the replay reaches.
+            assert_eq!(probe.late, late);
+            assert_eq!(probe.after, replayed.let_go_after, "late {late}");
+            assert_eq!(Some(probe.start), replayed.start_state(), "late {late}");
+        }
+        // And the lateness reached the imagined hand: the later probes fly
+        // free later (the early one is pushed by the opening fingers).
+        let afters: Vec<f64> = probes.iter().map(|p| p.after).collect();
+        assert!(afters[2] < afters[3] && afters[3] < afters[4], "{afters:?}");
+        Ok(())
     }
 }

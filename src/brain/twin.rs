@@ -77,7 +77,7 @@ impl std::fmt::Debug for Twin {
 }
 
 /// Where the imagined world starts a rollout.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct TwinStart {
     /// The encoders' readings.
     pub observation: Observation,
@@ -91,6 +91,22 @@ pub struct TwinStart {
     /// way (oldest first; the last `latency_ticks` sent).
     pub latency_ticks: usize,
     pub in_flight: Vec<Command>,
+}
+
+/// The imagined world at one instant, to go on from more than once (the
+/// let-go probes share their swing's wind-up).
+pub struct TwinSnapshot {
+    scene: Scene,
+    delay: VecDeque<Command>,
+    trace: Vec<Tick>,
+}
+
+impl std::fmt::Debug for TwinSnapshot {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("TwinSnapshot")
+            .field("time", &self.scene.sim.time())
+            .finish()
+    }
 }
 
 impl Twin {
@@ -160,6 +176,25 @@ impl Twin {
         self.delay = queue;
         self.trace.clear();
         twin.sim.forward()
+    }
+
+    /// The imagined world as it is now.
+    pub fn snapshot(&self) -> Result<TwinSnapshot> {
+        Ok(TwinSnapshot {
+            scene: self.scene.try_clone()?,
+            delay: self.delay.clone(),
+            trace: self.trace.clone(),
+        })
+    }
+
+    /// Puts the imagined world back as it was at `snapshot`: it steps on
+    /// from there bit for bit as it did then. The let-go it expects
+    /// ([`Self::expect_let_go_late`]) comes back too.
+    pub fn restore(&mut self, snapshot: &TwinSnapshot) -> Result<()> {
+        self.scene.copy_from(&snapshot.scene)?;
+        self.delay.clone_from(&snapshot.delay);
+        self.trace.clone_from(&snapshot.trace);
+        Ok(())
     }
 
     /// The imagined ball's flight after time `t` (the robot's clock), from

@@ -391,6 +391,25 @@ impl Model {
             })
     }
 
+    /// Overwrites every value of this model with `other`'s (`mj_copyModel`
+    /// into this one), for models of the same layout: what a rollout's
+    /// attach and release changed (the weld, the ball's collision masks)
+    /// comes back without allocating a new model.
+    pub fn copy_values_from(&mut self, other: &Model) -> Result<()> {
+        // mj_copyModel frees its destination when the buffers' sizes differ:
+        // refuse those before MuJoCo is called.
+        if !self.same_layout(other) {
+            return Err(Error::LayoutMismatch {
+                what: "copying model values",
+            });
+        }
+        // SAFETY: both models are valid and of the same sizes (checked
+        // above), so MuJoCo copies into `self.raw`'s buffer in place; it is
+        // ours exclusively (`&mut self`).
+        let code = unsafe { sys::bp_copy_model_into(self.raw.as_ptr(), other.raw.as_ptr()) };
+        check("mj_copyModel", code)
+    }
+
     pub(crate) fn as_ptr(&self) -> *const sys::mjModel {
         self.raw.as_ptr()
     }

@@ -130,6 +130,16 @@ int bp_copy_model(const mjModel* src, mjModel** out) {
   return failed;
 }
 
+int bp_copy_model_into(mjModel* dest, const mjModel* src) {
+  mjModel* volatile m = NULL;
+  GUARDED(m = mj_copyModel(dest, src));
+  if (!failed && m != dest) {
+    snprintf(tls_error, MSG_LEN, "mj_copyModel did not copy into the given model");
+    return 1;
+  }
+  return failed;
+}
+
 int bp_copy_data(mjData* dest, const mjModel* m, const mjData* src) {
   GUARDED(mj_copyData(dest, m, src));
   return failed;

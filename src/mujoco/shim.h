@@ -33,6 +33,7 @@ void bp_vfs_free(mjVFS* vfs);
 int bp_vfs_add(mjVFS* vfs, const char* name, const void* data, int size);
 int bp_make_data(const mjModel* m, mjData** out);
 int bp_copy_model(const mjModel* src, mjModel** out);
+int bp_copy_model_into(mjModel* dest, const mjModel* src);
 int bp_copy_data(mjData* dest, const mjModel* m, const mjData* src);
 int bp_step(const mjModel* m, mjData* d);
 int bp_forward(const mjModel* m, mjData* d);

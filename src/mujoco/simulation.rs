@@ -250,6 +250,14 @@ impl Simulation {
         Ok(())
     }
 
+    /// Makes this simulation a copy of `other` (same layout) in place: its
+    /// model's values and its full state, without allocating. Stepping
+    /// both on from here gives the same steps bit for bit.
+    pub fn copy_from(&mut self, other: &Simulation) -> Result<()> {
+        self.model.copy_values_from(&other.model)?;
+        self.copy_state_from(other)
+    }
+
     /// The model (read-only: see the type's documentation).
     pub fn model(&self) -> &Model {
         &self.model

@@ -221,6 +221,45 @@ impl Scene {
         })
     }
 
+    /// An independent copy: its own model and state, the same values.
+    pub fn try_clone(&self) -> Result<Scene> {
+        let mut copy = Scene::from_model(self.sim.model().try_clone()?, self.ball_kind)?;
+        copy.copy_from(self)?;
+        Ok(copy)
+    }
+
+    /// Makes this scene a copy of `other` (of the same layout) in place:
+    /// model values, state and the world's own bookkeeping, so that both
+    /// step on identically.
+    pub fn copy_from(&mut self, other: &Scene) -> Result<()> {
+        self.sim.copy_from(&other.sim)?;
+        // Named field by field: a field added to `Scene` must be copied here.
+        let Scene {
+            sim: _,
+            ids,
+            ball_kind,
+            gripper,
+            world,
+            drawn,
+            nominal,
+            layout,
+            stepping,
+            accurate_integrator,
+            looseness,
+        } = other;
+        self.ids = ids.clone();
+        self.ball_kind = *ball_kind;
+        self.gripper = gripper.clone();
+        self.world = world.clone();
+        self.drawn = drawn.clone();
+        self.nominal = nominal.clone();
+        self.layout = *layout;
+        self.stepping = *stepping;
+        self.accurate_integrator = *accurate_integrator;
+        self.looseness = *looseness;
+        Ok(())
+    }
+
     /// Resets the world to the model's reference state, including the model
     /// fields an episode changes (the grasp weld off, every ball free).
     pub fn reset(&mut self) -> Result<()> {

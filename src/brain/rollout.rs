@@ -1,0 +1,123 @@
+//! Rollouts of a swing in the brain's imagined world ([`Twin`]). A rollout
+//! starts from what the robot senses and believes, moves the imagined arm
+//! to the swing's wind-up, swings and lets go. The move to the wind-up is
+//! four fifths of a rollout's steps and the same for every swing a plan
+//! compares from one wind-up (and for its let-go probes), so it is imagined
+//! once per start and wind-up pose and kept as a snapshot: the next rollout
+//! from there restores it and goes on bit for bit as a replay would.
+
+use crate::brain::control::JointController;
+use crate::brain::kinematics::Joints;
+use crate::brain::runner::{FINGERS_OPEN, Memory, Runner};
+use crate::brain::throw::{Belief, Swing, swing_through, wind_up};
+use crate::brain::twin::{ImaginedFlight, Twin, TwinSnapshot, TwinStart};
+use crate::error::Result;
+use crate::io::Command;
+use nalgebra::Vector3;
+
+/// The brain's imagined world and the last wind-up it imagined there.
+#[derive(Debug)]
+pub struct Imagination {
+    twin: Twin,
+    wind_up: Option<WindUp>,
+}
+
+/// An imagined arm held at a wind-up: where it started from, and the
+/// imagined world and runner at its end.
+#[derive(Debug)]
+struct WindUp {
+    key: WindUpKey,
+    memory: Memory,
+    snapshot: TwinSnapshot,
+}
+
+/// Everything an imagined wind-up depends on: equal keys, equal wind-ups.
+#[derive(Debug, Clone, PartialEq)]
+struct WindUpKey {
+    start: TwinStart,
+    hold: Joints,
+    fingers: [f64; 3],
+    controller: JointController,
+    pose: Joints,
+}
+
+/// One rollout's outcome: where the imagined ball comes down through the
+/// rims' height (if it does) and its flight once free (if it let go).
+pub type Outcome = (Option<Vector3<f64>>, Option<ImaginedFlight>);
+
+impl Imagination {
+    pub fn new(twin: Twin) -> Imagination {
+        Imagination { twin, wind_up: None }
+    }
+
+    /// The imagined world.
+    pub fn twin(&self) -> &Twin {
+        &self.twin
+    }
+
+    /// One rollout of `swing` from what `runner` senses and `belief` holds,
+    /// the fingers opening `finger_lead` s before the release instant and
+    /// the imagined hand letting go `late` s after the belief expects it to
+    /// (0 but for the let-go probes), to the rims' height `rim_z`.
+    pub fn rollout(
+        &mut self,
+        runner: &Runner,
+        belief: &Belief,
+        swing: &Swing,
+        finger_lead: f64,
+        rim_z: f64,
+        late: f64,
+    ) -> Result<Outcome> {
+        let memory = self.wind_up(runner, belief, swing)?;
+        let twin = &mut self.twin;
+        twin.expect_let_go_late(belief.let_go_late + late);
+        let released = swing_through(&mut Runner::resume(twin, memory), swing, finger_lead)?;
+        let crossing = twin.fly_to(rim_z, 3.0, &Command::hold(FINGERS_OPEN))?;
+        Ok((crossing, twin.flight_since(released)))
+    }
+
+    /// The imagined arm held at `swing`'s wind-up, from the snapshot if this
+    /// start and pose were imagined last, else imagined (and kept); returns
+    /// the imagined runner's memory there.
+    fn wind_up(&mut self, runner: &Runner, belief: &Belief, swing: &Swing) -> Result<Memory> {
+        let key = WindUpKey {
+            start: twin_start(runner, belief),
+            hold: runner.hold,
+            fingers: runner.fingers,
+            controller: runner.controller.clone(),
+            pose: swing.wind_up,
+        };
+        if let Some(w) = self.wind_up.as_ref().filter(|w| w.key == key) {
+            self.twin.restore(&w.snapshot)?;
+            return Ok(w.memory.clone());
+        }
+        self.twin.reset(&key.start)?;
+        let mut r = Runner::new(&mut self.twin, runner.limits);
+        r.controller = key.controller.clone();
+        r.latency_ticks = belief.latency_ticks;
+        r.hold = key.hold;
+        r.fingers = key.fingers;
+        wind_up(&mut r, swing)?;
+        let memory = r.memory();
+        let snapshot = self.twin.snapshot()?;
+        self.wind_up = Some(WindUp {
+            key,
+            memory: memory.clone(),
+            snapshot,
+        });
+        Ok(memory)
+    }
+}
+
+/// Where the imagined world starts: the encoders, the commands on their
+/// way, the held ball where it is believed to be.
+fn twin_start(runner: &Runner, belief: &Belief) -> TwinStart {
+    TwinStart {
+        observation: runner.sense(),
+        ball_in_ee: belief.ball_in_ee,
+        other_ball: belief.other_ball,
+        last_command: runner.last_command(),
+        latency_ticks: belief.latency_ticks,
+        in_flight: runner.recent_commands(belief.latency_ticks + 1),
+    }
+}
