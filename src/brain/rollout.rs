@@ -99,7 +99,14 @@ impl Imagination {
         r.fingers = key.fingers;
         wind_up(&mut r, swing)?;
         let memory = r.memory();
-        let snapshot = self.twin.snapshot()?;
+        // One snapshot per brain: the next wind-up is copied into it.
+        let snapshot = match self.wind_up.take() {
+            Some(mut old) => {
+                self.twin.snapshot_into(&mut old.snapshot)?;
+                old.snapshot
+            }
+            None => self.twin.snapshot()?,
+        };
         self.wind_up = Some(WindUp {
             key,
             memory: memory.clone(),

@@ -187,6 +187,15 @@ impl Twin {
         })
     }
 
+    /// Overwrites `snapshot` with the imagined world as it is now, reusing
+    /// its allocation.
+    pub fn snapshot_into(&self, snapshot: &mut TwinSnapshot) -> Result<()> {
+        snapshot.scene.copy_from(&self.scene)?;
+        snapshot.delay.clone_from(&self.delay);
+        snapshot.trace.clone_from(&self.trace);
+        Ok(())
+    }
+
     /// Puts the imagined world back as it was at `snapshot`: it steps on
     /// from there bit for bit as it did then. The let-go it expects
     /// ([`Self::expect_let_go_late`]) comes back too.
