@@ -352,3 +352,174 @@ fn cli_pick_writes_json_and_a_video() {
         "{frames} frames for {sim_time} s simulated ({expected} at 30 fps)"
     );
 }
+
+/// The pick's lift blended into a throw's wind-up, for the balls of 200
+/// seeds and the wind-ups of both swing shapes (slow and fast, aimed left,
+/// ahead and right): within the limits at every millisecond, at the
+/// wind-up at its end, sooner than the two moves one after the other; the
+/// grip never dips below where it grasped, and until it is 4 cm up it moves
+/// sideways (fingers sweeping a neighbouring ball) no more than the lift
+/// alone does.
+#[test]
+fn the_lift_blends_into_every_wind_up_within_the_limits_and_clear_of_the_table() {
+    use beerpong::brain::control::Blend;
+    use beerpong::brain::kinematics::grip_position;
+    use beerpong::brain::throw::{Swing, SwingShape, ThrowConfig};
+    let (l, cfg, dt) = (limits(), PickConfig::default(), 1e-3);
+    let throw = ThrowConfig::default();
+    let lim = scaled(&l, cfg.speed_fraction);
+    let (mut least_saved, mut worst_side, mut worst_dip) = (f64::INFINITY, 0.0f64, 0.0f64);
+    let mut lift_side = 0.0f64;
+    for seed in 0..200 {
+        for kind in [BallKind::Seed, BallKind::Pingpong] {
+            let balls = placement::ball_positions(seed, kind, &PlacementConfig::default()).unwrap();
+            let plan = pick::plan_pick(&balls, &cfg).unwrap();
+            let grasped = grip_position(&plan.grasp);
+            for shape in SwingShape::all(&throw, &l) {
+                for (scale, base) in [(0.6, -0.25), (1.0, 0.0), (1.0, 0.25)] {
+                    let mut release = shape.release;
+                    release[0] += base;
+                    let qd = shape.rate.map(|v| scale * shape.fraction * v);
+                    let swing = Swing::new(release, qd, &l, throw.accel_fraction, dt).unwrap();
+                    let b = Blend::fastest(
+                        plan.grasp,
+                        plan.lift,
+                        swing.wind_up,
+                        &l,
+                        (cfg.speed_fraction, cfg.speed_fraction),
+                        dt,
+                    )
+                    .unwrap();
+                    let apart = b.first.duration + b.second.duration;
+                    least_saved = least_saved.min(apart - b.duration());
+                    let n = (b.duration() / dt).round() as usize;
+                    for k in 0..=n {
+                        let (q, v, a) = b.sample(k as f64 * dt);
+                        for i in 0..6 {
+                            assert!(
+                                v[i].abs() <= lim.speed[i] * (1.0 + 1e-9),
+                                "seed {seed} joint {i} speed"
+                            );
+                            assert!(
+                                a[i].abs() <= lim.accel[i] * (1.0 + 1e-9),
+                                "seed {seed} joint {i} accel"
+                            );
+                        }
+                        let p = grip_position(&q) - grasped;
+                        worst_dip = worst_dip.min(p.z);
+                        if p.z < 0.04 {
+                            worst_side = worst_side.max(p.xy().norm());
+                        }
+                    }
+                    assert_eq!(b.sample(b.duration()).0, swing.wind_up);
+                    for k in 0..=(b.first.duration / dt).round() as usize {
+                        let p = grip_position(&b.first.sample(k as f64 * dt).0) - grasped;
+                        if p.z < 0.04 {
+                            lift_side = lift_side.max(p.xy().norm());
+                        }
+                    }
+                }
+            }
+        }
+    }
+    eprintln!(
+        "lift into wind-up: at least {least_saved:.3} s saved, sideways {worst_side:.4} m below 4 cm, dip {worst_dip:.5} m; the lift alone {lift_side:.4} m"
+    );
+    assert!(least_saved > 0.0);
+    // Below 4 cm the blend is the lift's own straight joint-space line.
+    assert!(worst_side <= lift_side + 1e-4, "{worst_side} m sideways");
+    assert!(lift_side <= 0.01, "{lift_side} m sideways");
+    assert!(worst_dip >= -1e-6, "{worst_dip} m below the grasp");
+}
+
+/// A wrist that reverses at the via point while the shoulder goes on: the
+/// wrist's deceleration in the first move and acceleration in the second add
+/// up, so starting the second as the first decelerates breaks its limit;
+/// the blend eases the first instead, and is still sooner than stopping at
+/// the via point.
+#[test]
+fn a_blend_through_a_reversal_eases_the_first_move_within_the_limits() {
+    use beerpong::brain::control::Blend;
+    let (l, frac, dt) = (limits(), 0.9, 1e-3);
+    let lim = scaled(&l, frac);
+    let (a, via, b) = (
+        [0.0; 6],
+        [0.0, -0.3, 0.0, 0.4, 0.0, 0.0],
+        [0.0, -1.3, 0.0, -0.2, 0.0, 0.0],
+    );
+    let first = Trajectory::fastest(a, via, &l, frac).unwrap();
+    let second = Trajectory::fastest(via, b, &l, frac).unwrap();
+    let eager = Blend {
+        first: first.clone(),
+        second: second.clone(),
+        second_starts: first.duration - first.accel_time,
+    };
+    assert!(!eager.within(&lim), "both at the limit, in the same direction");
+    let blend = Blend::fastest(a, via, b, &l, (frac, frac), dt).unwrap();
+    assert!(blend.within(&lim));
+    assert!(blend.first.duration > first.duration, "the first eased");
+    assert!(
+        blend.duration() < first.duration + second.duration - 0.05,
+        "{} s",
+        blend.duration()
+    );
+    assert_eq!(blend.sample(blend.duration()).0, b);
+}
+
+/// The descent onto the ball starting as the move over it decelerates, for
+/// the balls of 200 seeds from the parking pose: within the limits at every
+/// millisecond, at the grasp at its end, sooner than the two moves one
+/// after the other; and lower than 6 cm above the grasp (where the
+/// fingertips, 27.5 mm beyond the grip point, come down past the seed
+/// ball's top) the hand is at most 2 mm further aside than the descent
+/// alone takes it (well inside the 8 mm the fingers leave around the
+/// ball's widest part on the way down).
+#[test]
+fn the_descent_blends_into_the_approach_above_the_ball() {
+    use beerpong::brain::control::Blend;
+    use beerpong::brain::kinematics::{Joints, grip_position};
+    use beerpong::brain::knowledge::PARK_POSE;
+    let (l, cfg, dt) = (limits(), PickConfig::default(), 1e-3);
+    let fractions = (cfg.speed_fraction, cfg.speed_fraction * pick::DESCENT_SHARE);
+    let lim = scaled(&l, cfg.speed_fraction);
+    let (mut least_saved, mut worst_excess, mut worst_aside) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+    for seed in 0..200 {
+        for kind in [BallKind::Seed, BallKind::Pingpong] {
+            let balls = placement::ball_positions(seed, kind, &PlacementConfig::default()).unwrap();
+            let plan = pick::plan_pick(&balls, &cfg).unwrap();
+            let b = Blend::fastest(PARK_POSE, plan.approach, plan.grasp, &l, fractions, dt).unwrap();
+            least_saved = least_saved.min(b.first.duration + b.second.duration - b.duration());
+            let grasped = grip_position(&plan.grasp);
+            let aside_low = |q: Joints| {
+                let p = grip_position(&q) - grasped;
+                if p.z < 0.06 { p.xy().norm() } else { 0.0 }
+            };
+            let mut blended: f64 = 0.0;
+            for k in 0..=(b.duration() / dt).round() as usize {
+                let (q, v, a) = b.sample(k as f64 * dt);
+                for i in 0..6 {
+                    assert!(
+                        v[i].abs() <= lim.speed[i] * (1.0 + 1e-9),
+                        "seed {seed} joint {i} speed"
+                    );
+                    assert!(
+                        a[i].abs() <= lim.accel[i] * (1.0 + 1e-9),
+                        "seed {seed} joint {i} accel"
+                    );
+                }
+                blended = blended.max(aside_low(q));
+            }
+            let alone = (0..=1000)
+                .map(|k| aside_low(b.second.sample(k as f64 * b.second.duration / 1000.0).0))
+                .fold(0.0, f64::max);
+            worst_excess = worst_excess.max(blended - alone);
+            worst_aside = worst_aside.max(blended);
+            assert_eq!(b.sample(b.duration()).0, plan.grasp);
+        }
+    }
+    eprintln!(
+        "descent into the approach: at least {least_saved:.3} s saved; below 6 cm at most {worst_aside:.4} m aside, {worst_excess:.5} m more than the descent alone"
+    );
+    assert!(least_saved > 0.0);
+    assert!(worst_excess <= 0.002, "{worst_excess} m");
+}

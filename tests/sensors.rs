@@ -111,14 +111,15 @@ fn encoders_read_the_joints_with_their_drawn_noise() {
 }
 
 /// Closing on nothing (the arm up, the hand empty), with the largest drawn
-/// latency and the encoders' noise: every finger ramps all the way to its
-/// stop; none is taken for stalled on a ball merely because it answers its
+/// latency and the encoders' noise, from open and from where the pick's
+/// settle leaves the fingers: every finger ramps all the way to its stop;
+/// none is taken for stalled on a ball merely because it answers its
 /// set-points a latency late.
 #[test]
 fn fingers_closing_on_nothing_are_not_taken_for_stalled() {
     use beerpong::brain::pick::{PickConfig, close_until_contact};
     use beerpong::brain::runner::FINGERS_OPEN;
-    use beerpong::plant::gripper::finger_contact_angle;
+    use beerpong::plant::gripper::{finger_angle_with_gap, finger_contact_angle};
     let dir = tempfile::tempdir().unwrap();
     let spec = drawing(
         dir.path(),
@@ -133,12 +134,13 @@ fn fingers_closing_on_nothing_are_not_taken_for_stalled() {
     let cfg = PickConfig::default();
     let stop = finger_contact_angle(kind.radius()) - cfg.finger_clearance;
     let mut world = World::load(kind, spec).unwrap();
+    let ready = finger_angle_with_gap(kind.radius(), cfg.ready_finger_gap);
     for seed in 0..6 {
         world.set_up(seed).unwrap();
         let mut runner = Runner::new(&mut world, knowledge.limits);
         runner.wait(0.1).unwrap();
         runner.latency_ticks = latency::measure(&mut runner, &mut twin).unwrap();
-        runner.fingers = FINGERS_OPEN;
+        runner.fingers = if seed % 2 == 0 { FINGERS_OPEN } else { [ready; 3] };
         runner.wait(0.5).unwrap();
         close_until_contact(&mut runner, kind.radius(), &cfg).unwrap();
         for (i, f) in runner.fingers.iter().enumerate() {

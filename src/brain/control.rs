@@ -217,3 +217,121 @@ impl TrackingStats {
         self.peak_tracking_error = self.peak_tracking_error.max(error);
     }
 }
+
+/// Two moves, the second starting before the first has come to rest: its
+/// displacement from the first's goal is added to the first's (so the path
+/// bends near the via point instead of stopping there). The sum stays
+/// within the limits the blend was made for ([`Blend::fastest`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Blend {
+    pub first: Trajectory,
+    pub second: Trajectory,
+    /// When the second move starts, on the first's clock (s).
+    pub second_starts: f64,
+}
+
+impl Blend {
+    /// The fastest blend `start` → `via` → `goal` of the moves
+    /// `Trajectory::fastest` makes within `fractions` of the limits (the
+    /// first's and the second's): the second starts as early as the sum
+    /// stays within the larger fraction, in whole control periods `dt`, but
+    /// not before the first starts to decelerate (a lift off the table is at
+    /// least half done before the path turns). Where a joint reverses at the
+    /// via point, the first's deceleration and the second's acceleration add
+    /// up, so the first may take a smaller share of its fraction (down to
+    /// 60 %) if that ends sooner.
+    pub fn fastest(
+        start: Joints,
+        via: Joints,
+        goal: Joints,
+        limits: &Limits,
+        fractions: (f64, f64),
+        dt: f64,
+    ) -> Result<Blend> {
+        let second = Trajectory::fastest(via, goal, limits, fractions.1)?;
+        let bound = fractions.0.max(fractions.1);
+        let scaled = Limits {
+            speed: limits.speed.map(|v| v * bound),
+            accel: limits.accel.map(|a| a * bound),
+            ..*limits
+        };
+        let mut best: Option<Blend> = None;
+        for share in [1.0, 0.95, 0.9, 0.85, 0.8, 0.75, 0.7, 0.65, 0.6] {
+            let first = Trajectory::fastest(start, via, limits, fractions.0 * share)?;
+            let blend = Blend::earliest(first, second.clone(), &scaled, dt);
+            if best
+                .as_ref()
+                .is_none_or(|b| blend.duration() < b.duration() - 1e-12)
+            {
+                best = Some(blend);
+            }
+        }
+        Ok(best.expect("a share was tried"))
+    }
+
+    /// `second` starting as early as the sum stays within `limits`, but
+    /// not before `first` decelerates; after it if nothing earlier is.
+    fn earliest(first: Trajectory, second: Trajectory, limits: &Limits, dt: f64) -> Blend {
+        // In whole periods: the first's end rounded up, its deceleration's
+        // start likewise (never earlier than it).
+        let steps = |t: f64| (t / dt - 1e-9).ceil().max(0.0) as usize;
+        let (end, earliest) = (steps(first.duration), steps(first.duration - first.accel_time));
+        let start_at = |k: usize| Blend {
+            first: first.clone(),
+            second: second.clone(),
+            second_starts: k as f64 * dt,
+        };
+        (earliest..end)
+            .map(start_at)
+            .find(|b| b.within(limits))
+            .unwrap_or_else(|| start_at(end))
+    }
+
+    pub fn duration(&self) -> f64 {
+        self.second_starts + self.second.duration
+    }
+
+    /// Position, velocity and acceleration at time `t`.
+    pub fn sample(&self, t: f64) -> (Joints, Joints, Joints) {
+        if t >= self.duration() {
+            // Exactly the goal, as a trajectory's end is.
+            return (self.second.goal, [0.0; 6], [0.0; 6]);
+        }
+        let (q1, v1, a1) = self.first.sample(t);
+        let (q2, v2, a2) = self.second.sample(t - self.second_starts);
+        (
+            std::array::from_fn(|i| q1[i] + (q2[i] - self.second.start[i])),
+            std::array::from_fn(|i| v1[i] + v2[i]),
+            std::array::from_fn(|i| a1[i] + a2[i]),
+        )
+    }
+
+    /// Whether every joint's speed and acceleration stay within `limits`
+    /// all along. Speeds are piecewise linear and accelerations piecewise
+    /// constant between the moves' switching instants, so the speeds are
+    /// checked there and the accelerations between them: exactly.
+    pub fn within(&self, limits: &Limits) -> bool {
+        let switches = |t: &Trajectory, t0: f64| {
+            [0.0, t.accel_time, t.duration - t.accel_time, t.duration].map(|s| s + t0)
+        };
+        let mut at: Vec<f64> = switches(&self.first, 0.0)
+            .into_iter()
+            .chain(switches(&self.second, self.second_starts))
+            .collect();
+        at.sort_by(f64::total_cmp);
+        let tol = 1.0 + 1e-9;
+        let speeds_ok = at.iter().all(|&t| {
+            // Either side of a switch (the speed is continuous; the sample
+            // is not, at a trajectory's last instant).
+            [t - 1e-12, t + 1e-12].iter().all(|&s| {
+                let v = self.sample(s).1;
+                (0..6).all(|i| v[i].abs() <= limits.speed[i] * tol)
+            })
+        });
+        let accels_ok = at.windows(2).filter(|w| w[1] > w[0]).all(|w| {
+            let a = self.sample(0.5 * (w[0] + w[1])).2;
+            (0..6).all(|i| a[i].abs() <= limits.accel[i] * tol)
+        });
+        speeds_ok && accels_ok
+    }
+}

@@ -277,8 +277,9 @@ impl<T: ThrowPlanner> Player<T> {
         Ok((frame, seen))
     }
 
-    /// Picks the nearest ball seen in `frame`; the belief the throw starts
-    /// from.
+    /// Picks the nearest ball seen in `frame` (closing the fingers on it;
+    /// the lift is left to the throw, which blends it into its wind-up);
+    /// the belief the throw starts from.
     fn pick_from(
         &mut self,
         runner: &mut Runner,
@@ -290,7 +291,6 @@ impl<T: ThrowPlanner> Player<T> {
         let k = &self.knowledge;
         let (plan, others) = crate::brain::pick::reach_and_close(runner, frame, k, &self.pick)?;
         let q_grasp = runner.sense().q;
-        crate::brain::pick::lift(runner, &plan, &self.pick)?;
         log.pick = Some(plan);
         // Where the ball sits in the hand, from the detection at the grasp.
         let ee = kinematics::forward(&q_grasp);
@@ -300,6 +300,7 @@ impl<T: ThrowPlanner> Player<T> {
             other_ball: others.first().copied(),
             latency_ticks,
             let_go_late: 0.0,
+            lift: Some(plan.lift),
         })
     }
 
@@ -547,6 +548,7 @@ impl<T: ThrowPlanner> Player<T> {
         log.release_time = Some(crate::brain::throw::execute_swing(
             runner,
             &plan.swing,
+            belief.lift,
             plan.finger_lead,
         )?);
         log.throw = Some(plan);
@@ -604,6 +606,9 @@ impl<T: ThrowPlanner> Brain for Player<T> {
             }
             Goal::Pick => {
                 self.calibrate_look_pick(&mut runner, &mut log)?;
+                if let Some(plan) = &log.pick {
+                    crate::brain::pick::lift(&mut runner, plan, &self.pick)?;
+                }
             }
         }
         runner.timeline.close(runner.sense().time);

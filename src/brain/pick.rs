@@ -8,7 +8,7 @@ use crate::brain::runner::{FINGERS_OPEN, Runner};
 use crate::brain::timeline::Phase;
 use crate::brain::vision::{DetectorConfig, PinholeCamera};
 use crate::error::{Error, Result};
-use crate::plant::gripper::finger_contact_angle;
+use crate::plant::gripper::{finger_angle_with_gap, finger_contact_angle};
 use nalgebra::Vector3;
 use std::time::Instant;
 
@@ -32,6 +32,9 @@ pub struct PickConfig {
     pub finger_stall_lag: f64,
     /// Fingers stop this far (rad) short of touching the ball.
     pub finger_clearance: f64,
+    /// While the arm settles over the ball the fingers close, unwatched,
+    /// until this far (m) from it; the watched close goes on from there.
+    pub ready_finger_gap: f64,
 }
 
 impl Default for PickConfig {
@@ -48,6 +51,9 @@ impl Default for PickConfig {
             finger_close_rate: 1.0,
             finger_stall_lag: 0.03,
             finger_clearance: 0.02,
+            // Of the 9 mm (seed ball) and 14 mm (ping-pong) the open fingers
+            // leave: the watched close is 0.17 and 0.14 rad, not 0.40 and 0.56.
+            ready_finger_gap: 0.005,
         }
     }
 }
@@ -129,10 +135,12 @@ pub fn reach_and_close(
     // Act.
     runner.enter(Phase::Reach);
     runner.fingers = FINGERS_OPEN;
-    runner.move_to(plan.approach, cfg.speed_fraction)?;
-    runner.move_to(plan.grasp, cfg.speed_fraction * DESCENT_SHARE)?;
+    // Over the ball, and down onto it as the move there ends.
+    let fractions = (cfg.speed_fraction, cfg.speed_fraction * DESCENT_SHARE);
+    runner.move_through(plan.approach, plan.grasp, fractions, Phase::Reach)?;
     runner.enter(Phase::Grasp);
-    runner.wait(SETTLE_BEFORE_CLOSING)?;
+    let ready = finger_angle_with_gap(knowledge.ball.radius(), cfg.ready_finger_gap);
+    settle_with_fingers_at(runner, ready)?;
     close_until_contact(runner, knowledge.ball.radius(), cfg)?;
     let others = detected
         .into_iter()
@@ -140,6 +148,45 @@ pub fn reach_and_close(
         .collect();
     Ok((plan, others))
 }
+
+/// Holds the arm still for [`SETTLE_BEFORE_CLOSING`] while the finger
+/// set-points ramp to `ready` at [`READY_RATE`] (a step would make the
+/// lightly damped fingers overshoot into the ball), and on until every
+/// finger has read within [`READY_TOLERANCE`] of it for [`READY_STEADY`]
+/// (at most [`READY_WAIT_MAX`] in all): the watched close must start with
+/// the fingers at rest, or their ringing would read as a touch.
+fn settle_with_fingers_at(runner: &mut Runner, ready: f64) -> Result<()> {
+    let dt = runner.period();
+    let q = runner.hold;
+    let (mut waited, mut steady) = (0.0, 0.0);
+    while waited < SETTLE_BEFORE_CLOSING - 1e-9 || (waited < READY_WAIT_MAX && steady < READY_STEADY - 1e-9) {
+        for f in runner.fingers.iter_mut() {
+            *f = if *f < ready {
+                (*f + READY_RATE * dt).min(ready)
+            } else {
+                ready
+            };
+        }
+        runner.tick(&q, &[0.0; 6])?;
+        waited += dt;
+        let near = runner
+            .sense()
+            .fingers
+            .iter()
+            .all(|f| (f - ready).abs() <= READY_TOLERANCE);
+        steady = if near { steady + dt } else { 0.0 };
+    }
+    Ok(())
+}
+
+/// How fast (rad/s) the finger set-points ramp to their ready angle, how
+/// near (rad; five times the encoders' noise) and how long (s) the
+/// fingers must read to it, and how long (s) the settle waits for them at
+/// most.
+const READY_RATE: f64 = 6.0;
+const READY_TOLERANCE: f64 = 0.01;
+const READY_STEADY: f64 = 0.03;
+const READY_WAIT_MAX: f64 = 0.5;
 
 /// Closes the fingers gently around a ball of known size: the set-points
 /// ramp to just short of the angle at which each finger would touch the

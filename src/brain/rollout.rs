@@ -38,6 +38,7 @@ struct WindUpKey {
     hold: Joints,
     fingers: [f64; 3],
     controller: JointController,
+    lift: Option<Joints>,
     pose: Joints,
 }
 
@@ -85,6 +86,7 @@ impl Imagination {
             hold: runner.hold,
             fingers: runner.fingers,
             controller: runner.controller.clone(),
+            lift: belief.lift,
             pose: swing.wind_up,
         };
         if let Some(w) = self.wind_up.as_ref().filter(|w| w.key == key) {
@@ -97,7 +99,7 @@ impl Imagination {
         r.latency_ticks = belief.latency_ticks;
         r.hold = key.hold;
         r.fingers = key.fingers;
-        wind_up(&mut r, swing)?;
+        wind_up(&mut r, swing, key.lift)?;
         let memory = r.memory();
         // One snapshot per brain: the next wind-up is copied into it.
         let snapshot = match self.wind_up.take() {

@@ -2,7 +2,7 @@
 //! computes the arm's velocity set-points with the joint controller and
 //! sends them with the finger set-points (sensors → brain → actuators).
 
-use crate::brain::control::{JointController, TrackingStats, Trajectory};
+use crate::brain::control::{Blend, JointController, TrackingStats, Trajectory};
 use crate::brain::kinematics::Joints;
 use crate::brain::limits::Limits;
 use crate::brain::timeline::{Phase, Timeline};
@@ -226,6 +226,37 @@ impl<'a> Runner<'a> {
         }
         self.hold = traj.goal;
         Ok(())
+    }
+
+    /// Moves to `goal` through `via` as fast as `fractions` of the limits
+    /// allow (the move to `via`, the move from it), turning towards the goal
+    /// before it stops at `via` ([`Blend::fastest`]); enters `then` when the
+    /// second move starts.
+    pub fn move_through(
+        &mut self,
+        via: Joints,
+        goal: Joints,
+        fractions: (f64, f64),
+        then: Phase,
+    ) -> Result<Blend> {
+        let dt = self.period();
+        let blend = Blend::fastest(self.hold, via, goal, &self.limits, fractions, dt)?;
+        let turn = (blend.second_starts / dt).round() as usize;
+        log::debug!(
+            "moves of {:.3} s and {:.3} s blended: the second starts {:.3} s before the first ends",
+            blend.first.duration,
+            blend.second.duration,
+            blend.first.duration - blend.second_starts
+        );
+        for k in 1..=(blend.duration() / dt).round() as usize {
+            if k == turn + 1 {
+                self.enter(then);
+            }
+            let (q, qd, _) = blend.sample(k as f64 * dt);
+            self.tick(&q, &qd)?;
+        }
+        self.hold = goal;
+        Ok(blend)
     }
 
     /// Holds the last commanded position for `seconds`.

@@ -341,6 +341,10 @@ pub struct Belief {
     /// How late (s) it believes its hand lets go after the gripper's
     /// nominal latency (learned from watched throws; 0 before any).
     pub let_go_late: f64,
+    /// The pick's lift, if it is still to be made: the hand lifts the ball
+    /// off the table on its way to the wind-up, turning towards it before
+    /// it stops (the lift blended into the wind-up).
+    pub lift: Option<Joints>,
 }
 
 /// The planned throw.
@@ -469,19 +473,34 @@ pub fn nominal_release(swing: &Swing, belief: &Belief) -> BallState {
 const WIND_UP_SPEED: f64 = 0.9;
 const WIND_UP_HOLD: f64 = 0.05;
 
-/// Executes a swing: to the wind-up, accelerate, release, decelerate.
-/// Returns the time (the robot's clock) at which the release state is
-/// reached: the fingers, opened the gripper's nominal latency before, let go
-/// then (the world decides exactly when they do).
-pub fn execute_swing(runner: &mut Runner, swing: &Swing, finger_lead: f64) -> Result<f64> {
-    wind_up(runner, swing)?;
+/// Executes a swing: to the wind-up (through the pick's `lift` if it is
+/// still to be made), accelerate, release, decelerate. Returns the time (the
+/// robot's clock) at which the release state is reached: the fingers,
+/// opened the gripper's nominal latency before, let go then (the world
+/// decides exactly when they do).
+pub fn execute_swing(
+    runner: &mut Runner,
+    swing: &Swing,
+    lift: Option<Joints>,
+    finger_lead: f64,
+) -> Result<f64> {
+    wind_up(runner, swing, lift)?;
     swing_through(runner, swing, finger_lead)
 }
 
-/// The move to the swing's wind-up, and the hold there.
-pub(crate) fn wind_up(runner: &mut Runner, swing: &Swing) -> Result<()> {
-    runner.enter(Phase::WindUp);
-    runner.move_to(swing.wind_up, WIND_UP_SPEED)?;
+/// The move to the swing's wind-up, lifting the ball off the table first
+/// if `lift` says where to, and the hold there.
+pub(crate) fn wind_up(runner: &mut Runner, swing: &Swing, lift: Option<Joints>) -> Result<()> {
+    match lift {
+        Some(lift) => {
+            runner.enter(Phase::Lift);
+            runner.move_through(lift, swing.wind_up, (WIND_UP_SPEED, WIND_UP_SPEED), Phase::WindUp)?;
+        }
+        None => {
+            runner.enter(Phase::WindUp);
+            runner.move_to(swing.wind_up, WIND_UP_SPEED)?;
+        }
+    }
     runner.wait(WIND_UP_HOLD)
 }
 
@@ -997,6 +1016,7 @@ mod tests {
             other_ball: None,
             latency_ticks: 0,
             let_go_late: late,
+            lift: None,
         }
     }
 

@@ -59,8 +59,12 @@ pub struct Timeline {
 }
 
 impl Timeline {
-    /// Starts `phase` at time `t`, ending the one under way.
+    /// Starts `phase` at time `t`, ending the one under way (entering the
+    /// phase under way goes on with it).
     pub fn enter(&mut self, phase: Phase, t: f64) {
+        if self.open.is_some_and(|(p, _)| p == phase) {
+            return;
+        }
         self.close(t);
         self.open = Some((phase, t));
     }
@@ -118,6 +122,17 @@ impl Cycle {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn entering_the_phase_under_way_goes_on_with_it() {
+        let mut t = Timeline::default();
+        t.enter(Phase::Reach, 0.0);
+        t.enter(Phase::Reach, 0.4);
+        t.enter(Phase::Grasp, 1.0);
+        t.close(1.5);
+        let spans: Vec<(Phase, f64, f64)> = t.spans().iter().map(|s| (s.phase, s.start, s.end)).collect();
+        assert_eq!(spans, [(Phase::Reach, 0.0, 1.0), (Phase::Grasp, 1.0, 1.5)]);
+    }
 
     #[test]
     fn spans_follow_the_phases_entered_and_totals_add_them_up() {

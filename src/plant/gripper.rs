@@ -89,6 +89,13 @@ pub const FINGERS_CLOSED: [f64; 3] = [0.7; 3];
 /// its proximal capsule (radius 7.5 mm) runs 0.032 m along the axis at zero
 /// angle, and the grip point is 0.059 m beyond the flange.
 pub fn finger_contact_angle(radius: f64) -> f64 {
+    finger_angle_with_gap(radius, 0.0)
+}
+
+/// Finger angle (rad) at which each finger is `clearance` (m) from a ball
+/// of `radius` centred on the grip point (0: touching it); the geometry is
+/// [`finger_contact_angle`]'s.
+pub fn finger_angle_with_gap(radius: f64, clearance: f64) -> f64 {
     const BASE_RADIAL: f64 = 0.033;
     const BASE_AXIAL: f64 = 0.03;
     const LENGTH: f64 = 0.032;
@@ -105,7 +112,30 @@ pub fn finger_contact_angle(radius: f64) -> f64 {
     let (mut lo, mut hi) = (FINGERS_OPEN[0], FINGERS_CLOSED[0]);
     for _ in 0..60 {
         let mid = 0.5 * (lo + hi);
-        if gap(mid) > 0.0 { lo = mid } else { hi = mid }
+        if gap(mid) > clearance { lo = mid } else { hi = mid }
     }
     lo
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plant::BallKind;
+
+    #[test]
+    fn fingers_ready_to_close_keep_their_gap_and_do_not_enclose_the_ball() {
+        let margin = Gripper::default().enclose_margin;
+        for kind in [BallKind::Seed, BallKind::Pingpong] {
+            let r = kind.radius();
+            let ready = finger_angle_with_gap(r, 0.005);
+            let contact = finger_contact_angle(r);
+            assert!(
+                FINGERS_OPEN[0] + 0.1 < ready && ready < contact - margin,
+                "{kind:?}: {ready} rad"
+            );
+            // Wider apart, less closed; the open fingers leave more.
+            assert!(finger_angle_with_gap(r, 0.007) < ready);
+            assert!(finger_angle_with_gap(r, 0.0) == contact);
+        }
+    }
 }
