@@ -353,6 +353,27 @@ fn cli_pick_writes_json_and_a_video() {
     );
 }
 
+/// The poses of `b` every `dt`, each checked within `lim`'s speeds and
+/// accelerations (the pick of `seed`).
+fn poses_within(b: &beerpong::brain::control::Blend, lim: &Limits, dt: f64, seed: u64) -> Vec<[f64; 6]> {
+    (0..=(b.duration() / dt).round() as usize)
+        .map(|k| {
+            let (q, v, a) = b.sample(k as f64 * dt);
+            for i in 0..6 {
+                assert!(
+                    v[i].abs() <= lim.speed[i] * (1.0 + 1e-9),
+                    "seed {seed} joint {i} speed"
+                );
+                assert!(
+                    a[i].abs() <= lim.accel[i] * (1.0 + 1e-9),
+                    "seed {seed} joint {i} accel"
+                );
+            }
+            q
+        })
+        .collect()
+}
+
 /// The pick's lift blended into a throw's wind-up, for the balls of 200
 /// seeds and the wind-ups of both swing shapes (slow and fast, aimed left,
 /// ahead and right): within the limits at every millisecond, at the
@@ -392,19 +413,7 @@ fn the_lift_blends_into_every_wind_up_within_the_limits_and_clear_of_the_table()
                     .unwrap();
                     let apart = b.first.duration + b.second.duration;
                     least_saved = least_saved.min(apart - b.duration());
-                    let n = (b.duration() / dt).round() as usize;
-                    for k in 0..=n {
-                        let (q, v, a) = b.sample(k as f64 * dt);
-                        for i in 0..6 {
-                            assert!(
-                                v[i].abs() <= lim.speed[i] * (1.0 + 1e-9),
-                                "seed {seed} joint {i} speed"
-                            );
-                            assert!(
-                                a[i].abs() <= lim.accel[i] * (1.0 + 1e-9),
-                                "seed {seed} joint {i} accel"
-                            );
-                        }
+                    for q in poses_within(&b, &lim, dt, seed) {
                         let p = grip_position(&q) - grasped;
                         worst_dip = worst_dip.min(p.z);
                         if p.z < 0.04 {
@@ -495,18 +504,7 @@ fn the_descent_blends_into_the_approach_above_the_ball() {
                 if p.z < 0.06 { p.xy().norm() } else { 0.0 }
             };
             let mut blended: f64 = 0.0;
-            for k in 0..=(b.duration() / dt).round() as usize {
-                let (q, v, a) = b.sample(k as f64 * dt);
-                for i in 0..6 {
-                    assert!(
-                        v[i].abs() <= lim.speed[i] * (1.0 + 1e-9),
-                        "seed {seed} joint {i} speed"
-                    );
-                    assert!(
-                        a[i].abs() <= lim.accel[i] * (1.0 + 1e-9),
-                        "seed {seed} joint {i} accel"
-                    );
-                }
+            for q in poses_within(&b, &lim, dt, seed) {
                 blended = blended.max(aside_low(q));
             }
             let alone = (0..=1000)
