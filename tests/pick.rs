@@ -52,11 +52,7 @@ fn limits_come_from_the_model() {
 
 /// `l` with the speed and acceleration limits scaled by `frac`.
 fn scaled(l: &Limits, frac: f64) -> Limits {
-    Limits {
-        speed: l.speed.map(|v| v * frac),
-        accel: l.accel.map(|a| a * frac),
-        ..*l
-    }
+    l.scaled(frac)
 }
 
 /// Samples `t` densely (4000 intervals) and checks what a rest-to-rest move

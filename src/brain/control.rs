@@ -49,11 +49,7 @@ impl Trajectory {
                 expected: "0 < fraction <= 1",
             });
         }
-        let scaled = Limits {
-            speed: limits.speed.map(|v| v * fraction),
-            accel: limits.accel.map(|a| a * fraction),
-            ..*limits
-        };
+        let scaled = limits.scaled(fraction);
         let (_, (v, _), (a, _)) = line_limits(&start, &goal, &scaled);
         let duration = if !v.is_finite() {
             0.0
@@ -249,12 +245,7 @@ impl Blend {
         dt: f64,
     ) -> Result<Blend> {
         let second = Trajectory::fastest(via, goal, limits, fractions.1)?;
-        let bound = fractions.0.max(fractions.1);
-        let scaled = Limits {
-            speed: limits.speed.map(|v| v * bound),
-            accel: limits.accel.map(|a| a * bound),
-            ..*limits
-        };
+        let scaled = limits.scaled(fractions.0.max(fractions.1));
         let mut best: Option<Blend> = None;
         for share in [1.0, 0.95, 0.9, 0.85, 0.8, 0.75, 0.7, 0.65, 0.6] {
             let first = Trajectory::fastest(start, via, limits, fractions.0 * share)?;

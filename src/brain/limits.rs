@@ -57,6 +57,16 @@ impl Limits {
         }
     }
 
+    /// These limits with every speed and acceleration limit scaled by
+    /// `fraction` (what a move that leaves the rest as headroom may use).
+    pub fn scaled(&self, fraction: f64) -> Limits {
+        Limits {
+            speed: self.speed.map(|v| v * fraction),
+            accel: self.accel.map(|a| a * fraction),
+            ..*self
+        }
+    }
+
     pub fn from_model(m: &Model, ids: &SceneIds) -> Result<Limits> {
         let missing = |what: &str, i: usize| Error::ModelMismatch {
             what: format!("arm joint {} has no {what}", i + 1),

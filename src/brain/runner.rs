@@ -218,13 +218,24 @@ impl<'a> Runner<'a> {
 
     /// Executes a trajectory to its end.
     pub fn follow(&mut self, traj: &Trajectory) -> Result<()> {
+        let steps = (traj.duration / self.period()).round() as usize;
+        self.track(1..=steps, |t| traj.sample(t))?;
+        self.hold = traj.goal;
+        Ok(())
+    }
+
+    /// Ticks `ticks` of a motion whose desired state at time `t` (from its
+    /// start) is `at(t)`.
+    fn track(
+        &mut self,
+        ticks: std::ops::RangeInclusive<usize>,
+        at: impl Fn(f64) -> (Joints, Joints, Joints),
+    ) -> Result<()> {
         let dt = self.period();
-        let steps = (traj.duration / dt).round() as usize;
-        for k in 1..=steps {
-            let (q, qd, _) = traj.sample(k as f64 * dt);
+        for k in ticks {
+            let (q, qd, _) = at(k as f64 * dt);
             self.tick(&q, &qd)?;
         }
-        self.hold = traj.goal;
         Ok(())
     }
 
@@ -248,13 +259,10 @@ impl<'a> Runner<'a> {
             blend.second.duration,
             blend.first.duration - blend.second_starts
         );
-        for k in 1..=(blend.duration() / dt).round() as usize {
-            if k == turn + 1 {
-                self.enter(then);
-            }
-            let (q, qd, _) = blend.sample(k as f64 * dt);
-            self.tick(&q, &qd)?;
-        }
+        let steps = (blend.duration() / dt).round() as usize;
+        self.track(1..=turn, |t| blend.sample(t))?;
+        self.enter(then);
+        self.track(turn + 1..=steps, |t| blend.sample(t))?;
         self.hold = goal;
         Ok(blend)
     }
