@@ -2,8 +2,8 @@
 //!
 //! The stages, one folder each, data flowing one way
 //! (world → sensors → brain → actuators → world):
-//! - [`mujoco`]: the FFI layer (with [`speech`]'s decoder, the only place
-//!   `unsafe` lives);
+//! - [`mujoco`]: the FFI layer (with [`speech`]'s decoder and
+//!   [`process`]'s allocator setting, the only places `unsafe` lives);
 //! - [`plant`]: a beer-pong model as MuJoCo runs it (named elements, the
 //!   hand's grip mechanics); the world's truth is one, the brain's own
 //!   nominal copy another;
@@ -27,6 +27,8 @@ pub mod layout;
 #[allow(unsafe_code)]
 pub mod mujoco;
 pub mod plant;
+#[allow(unsafe_code)]
+pub mod process;
 pub mod speech;
 pub mod world;
 

@@ -91,34 +91,55 @@ impl HsvRange {
 }
 
 /// An exact lookup table for one [`HsvRange`]: one bit per 24-bit RGB
-/// colour (2 MiB in all), filled 64 colours at a time the first time one of
-/// them is looked up, and shared by every thread of the process. A frame
-/// holds a few thousand distinct colours, so a process computes the HSV of
-/// a few hundred thousand colours, not all 16.7 million (which took 50–65
-/// ms a range, a tenth of an episode's CPU); classifying a pixel costs two
-/// memory reads. The bits are kept in 4 KiB chunks made on first use, so
-/// that only the chunks of colours seen take memory.
+/// colour, filled 64 colours at a time the first time one of them is looked
+/// up, and shared by every thread of the process. A frame holds a few
+/// thousand distinct colours, so a process computes the HSV of a few
+/// hundred thousand colours, not all 16.7 million (which took 50–65 ms a
+/// range, a tenth of an episode's CPU); classifying a pixel costs two
+/// memory reads. The bits are kept in blocks of 16 × 16 × 16 colours (512
+/// bytes), made on first use: the colours of a rendered scene lie along the
+/// shading and anti-aliasing between a few surface colours, near each other
+/// in all three channels, so only the blocks they fall in take memory
+/// (slabs of one red level, half the greens and every blue took five times
+/// as much: 2.9 MB against 0.6 in a 3-throw game).
 pub struct ColourTable {
     range: HsvRange,
-    /// Bit `i` of word `i >> 6` of the whole table: whether colour `i`
-    /// (`r << 16 | g << 8 | b`) is in the range, once its word is filled.
-    /// Word `w` is word `w % CHUNK_WORDS` of chunk `w / CHUNK_WORDS`.
-    chunks: Vec<OnceLock<Box<[AtomicU64]>>>,
-    /// Bit `w` of word `w >> 6`: whether word `w` of the bits is filled.
+    /// The bits of block `k` (colours whose channels' high nibbles make
+    /// `k = r >> 4 << 8 | g >> 4 << 4 | b >> 4`), once one of its words is
+    /// filled; bit `j` of word `j >> 6` is the colour whose low nibbles
+    /// make `j = (r & 15) << 8 | (g & 15) << 4 | (b & 15)`.
+    blocks: Vec<OnceLock<Box<Block>>>,
+    /// Bit `w` of word `w >> 6`: whether word `w` of the bits (block
+    /// `w >> 6`, its word `w & 63`) is filled.
     filled: Vec<AtomicU64>,
 }
 
-/// Words of a chunk of the bits (a 4 KiB page's worth).
-const CHUNK_WORDS: usize = 512;
-/// Words of the bits in all: one bit for each of the 2^24 colours.
-const TABLE_WORDS: usize = 1 << 18;
+/// The 4096 colours' bits of one block.
+type Block = [AtomicU64; BLOCK_WORDS];
+
+/// Words of a block: 4096 colours, 64 a word.
+const BLOCK_WORDS: usize = 64;
+/// Blocks in all: 16 high nibbles a channel.
+const BLOCKS: usize = 1 << 12;
+
+/// The word holding colour (r, g, b), numbered as `filled` numbers them,
+/// and the colour's bit in it.
+#[inline]
+fn word_and_bit(r: u8, g: u8, b: u8) -> (usize, u32) {
+    let (r, g, b) = (r as usize, g as usize, b as usize);
+    let block = (r >> 4) << 8 | (g >> 4) << 4 | b >> 4;
+    let j = (r & 15) << 8 | (g & 15) << 4 | (b & 15);
+    (block * BLOCK_WORDS + (j >> 6), (j & 63) as u32)
+}
 
 impl ColourTable {
     fn new(range: &HsvRange) -> ColourTable {
         ColourTable {
             range: *range,
-            chunks: (0..TABLE_WORDS / CHUNK_WORDS).map(|_| OnceLock::new()).collect(),
-            filled: (0..TABLE_WORDS / 64).map(|_| AtomicU64::new(0)).collect(),
+            blocks: (0..BLOCKS).map(|_| OnceLock::new()).collect(),
+            filled: (0..BLOCKS * BLOCK_WORDS / 64)
+                .map(|_| AtomicU64::new(0))
+                .collect(),
         }
     }
 
@@ -137,30 +158,33 @@ impl ColourTable {
 
     #[inline]
     pub fn contains(&self, r: u8, g: u8, b: u8) -> bool {
-        let i = (r as usize) << 16 | (g as usize) << 8 | b as usize;
-        let w = i >> 6;
+        let (w, bit) = word_and_bit(r, g, b);
         // Acquire pairs with `fill`'s release: a word seen filled is read
-        // as it was filled (and its chunk exists).
-        let word = match self.chunks[w / CHUNK_WORDS].get() {
-            Some(chunk) if self.filled[w >> 6].load(Ordering::Acquire) >> (w & 63) & 1 != 0 => {
-                chunk[w % CHUNK_WORDS].load(Ordering::Relaxed)
+        // as it was filled (and its block exists).
+        let word = match self.blocks[w / BLOCK_WORDS].get() {
+            Some(block) if self.filled[w >> 6].load(Ordering::Acquire) >> (w & 63) & 1 != 0 => {
+                block[w % BLOCK_WORDS].load(Ordering::Relaxed)
             }
             _ => self.fill(w),
         };
-        word >> (i & 63) & 1 != 0
+        word >> bit & 1 != 0
     }
 
-    /// Computes word `w` (the 64 colours `w << 6 ..`), stores it and marks
-    /// it filled. Two threads that fill the same word store the same bits.
+    /// Computes word `w` (64 colours: one red, four greens, sixteen blues
+    /// of its block), stores it and marks it filled. Two threads that fill
+    /// the same word store the same bits.
     #[cold]
     fn fill(&self, w: usize) -> u64 {
-        let (r, g, b0) = ((w >> 10) as u8, (w >> 2) as u8, ((w & 3) << 6) as u8);
-        let word = (0..64u8).fold(0u64, |word, k| {
-            word | (self.range.contains_rgb(r, g, b0 + k) as u64) << k
+        let (block, first) = (w / BLOCK_WORDS, (w % BLOCK_WORDS) << 6);
+        let high = |shift: usize| ((block >> shift & 15) << 4) as u8;
+        let (r0, g0, b0) = (high(8), high(4), high(0));
+        let word = (0..64usize).fold(0u64, |word, k| {
+            let j = first + k;
+            let (r, g, b) = (r0 + (j >> 8) as u8, g0 + (j >> 4 & 15) as u8, b0 + (j & 15) as u8);
+            word | (self.range.contains_rgb(r, g, b) as u64) << k
         });
-        let chunk = self.chunks[w / CHUNK_WORDS]
-            .get_or_init(|| (0..CHUNK_WORDS).map(|_| AtomicU64::new(0)).collect());
-        chunk[w % CHUNK_WORDS].store(word, Ordering::Relaxed);
+        let bits = self.blocks[block].get_or_init(|| Box::new(std::array::from_fn(|_| AtomicU64::new(0))));
+        bits[w % BLOCK_WORDS].store(word, Ordering::Relaxed);
         self.filled[w >> 6].fetch_or(1 << (w & 63), Ordering::Release);
         word
     }
@@ -220,6 +244,21 @@ mod tests {
             },
         ] {
             table_agrees(&range);
+        }
+    }
+
+    #[test]
+    fn every_colour_has_its_own_bit() {
+        let mut seen = vec![false; 1 << 24];
+        for r in 0..=255u8 {
+            for g in 0..=255u8 {
+                for b in 0..=255u8 {
+                    let (w, bit) = word_and_bit(r, g, b);
+                    let i = w << 6 | bit as usize;
+                    assert!(!seen[i], "{r} {g} {b}");
+                    seen[i] = true;
+                }
+            }
         }
     }
 
