@@ -545,6 +545,9 @@ impl<T: ThrowPlanner> Player<T> {
         belief: &Belief,
         log: &mut BrainLog,
     ) -> Result<()> {
+        // Not needed while the arm throws and the camera watches: the
+        // process's peak is then lower by the kept wind-up's world.
+        self.planner.forget();
         log.planned_path = planned_path(&self.knowledge, &plan, belief);
         log.release_time = Some(crate::brain::throw::execute_swing(
             runner,

@@ -51,6 +51,13 @@ impl Imagination {
         Imagination { twin, wind_up: None }
     }
 
+    /// Lets go of the kept wind-up (a whole imagined world: a model and
+    /// its data), once the plan it served is made; the next plan imagines
+    /// its own.
+    pub fn forget_wind_up(&mut self) {
+        self.wind_up = None;
+    }
+
     /// The imagined world.
     pub fn twin(&self) -> &Twin {
         &self.twin
@@ -101,7 +108,7 @@ impl Imagination {
         r.fingers = key.fingers;
         wind_up(&mut r, swing, key.lift)?;
         let memory = r.memory();
-        // One snapshot per brain: the next wind-up is copied into it.
+        // One snapshot per plan: a new anchor's wind-up is copied into it.
         let snapshot = match self.wind_up.take() {
             Some(mut old) => {
                 self.twin.snapshot_into(&mut old.snapshot)?;

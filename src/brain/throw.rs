@@ -948,6 +948,8 @@ pub trait ThrowPlanner {
     ) -> Result<()> {
         Ok(())
     }
+    /// The plan is made: lets go of what planning kept for it.
+    fn forget(&mut self) {}
 }
 
 /// The flight model refined by rollouts in the brain's imagined world.
@@ -988,6 +990,10 @@ impl ThrowPlanner for ModelPlanner {
     ) -> Result<()> {
         plan.probes = late_probes(&mut self.imagination, runner, belief, plan, cfg)?;
         Ok(())
+    }
+
+    fn forget(&mut self) {
+        self.imagination.forget_wind_up();
     }
 }
 
