@@ -123,27 +123,38 @@ impl Cycle {
 mod tests {
     use super::*;
 
+    /// A timeline that entered each phase of `script` at its time and
+    /// closed at `end`.
+    fn played(script: &[(Phase, f64)], end: f64) -> Timeline {
+        let mut t = Timeline::default();
+        for &(phase, at) in script {
+            t.enter(phase, at);
+        }
+        t.close(end);
+        t
+    }
+
     #[test]
     fn entering_the_phase_under_way_goes_on_with_it() {
-        let mut t = Timeline::default();
-        t.enter(Phase::Reach, 0.0);
-        t.enter(Phase::Reach, 0.4);
-        t.enter(Phase::Grasp, 1.0);
-        t.close(1.5);
+        let t = played(
+            &[(Phase::Reach, 0.0), (Phase::Reach, 0.4), (Phase::Grasp, 1.0)],
+            1.5,
+        );
         let spans: Vec<(Phase, f64, f64)> = t.spans().iter().map(|s| (s.phase, s.start, s.end)).collect();
         assert_eq!(spans, [(Phase::Reach, 0.0, 1.0), (Phase::Grasp, 1.0, 1.5)]);
     }
 
     #[test]
     fn spans_follow_the_phases_entered_and_totals_add_them_up() {
-        let mut t = Timeline::default();
-        t.enter(Phase::Look, 0.0);
-        t.enter(Phase::Reach, 0.5);
-        t.enter(Phase::Look, 1.5);
-        t.enter(Phase::Reach, 1.7);
-        // Entering at the same instant leaves no empty span.
-        t.enter(Phase::Grasp, 1.7);
-        t.close(2.0);
+        // Entering Grasp at the instant Reach is entered leaves no empty span.
+        let script = [
+            (Phase::Look, 0.0),
+            (Phase::Reach, 0.5),
+            (Phase::Look, 1.5),
+            (Phase::Reach, 1.7),
+            (Phase::Grasp, 1.7),
+        ];
+        let mut t = played(&script, 2.0);
         let kinds: Vec<Phase> = t.spans().iter().map(|s| s.phase).collect();
         assert_eq!(kinds, [Phase::Look, Phase::Reach, Phase::Look, Phase::Grasp]);
         let all = Cycle::within(t.spans(), 0.0, 10.0);
