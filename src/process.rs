@@ -11,8 +11,8 @@ const MMAP_THRESHOLD: i32 = 128 * 1024;
 /// come from the heap, and the holes they leave there when freed stay
 /// resident. Measured on a 3-throw game: 3 MB less peak RSS, results the
 /// same bit for bit. Call once, first thing in `main`, before other
-/// threads start. Whether the allocator took it (other C runtimes have no
-/// such setting, and keep their own policy).
+/// threads start. Returns whether the allocator took it (other C runtimes
+/// have no such setting, and keep their own policy).
 pub fn keep_large_blocks_mapped() -> bool {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     {

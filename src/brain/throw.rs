@@ -948,6 +948,7 @@ pub trait ThrowPlanner {
     ) -> Result<()> {
         Ok(())
     }
+
     /// The plan is made: lets go of what planning kept for it.
     fn forget(&mut self) {}
 }
