@@ -190,7 +190,19 @@ fn the_robot_learns_a_drag_it_was_not_told_from_where_its_balls_came_down() {
 /// fingers open that much earlier.
 #[test]
 fn the_robot_learns_how_late_its_hand_lets_go_from_the_flights_it_watches() {
-    let mut scene = Scene::load(BallKind::Seed).unwrap();
+    learns_a_late_hand(BallKind::Seed);
+}
+
+/// The same with the ping-pong ball, whose drag (3 m/s² at 5 m/s) the
+/// twin once took for a push to the end of its flight: no flight was read
+/// at all then.
+#[test]
+fn the_robot_learns_how_late_its_hand_lets_go_from_the_ping_pong_balls_it_watches() {
+    learns_a_late_hand(BallKind::Pingpong);
+}
+
+fn learns_a_late_hand(ball: BallKind) {
+    let mut scene = Scene::load(ball).unwrap();
     scene.gripper.release_jitter = 0.006;
     let r = play_game(scene, 1, 3);
     let late: Vec<f64> = r

@@ -52,6 +52,11 @@ impl FlightModel {
         (v, self.gravity + force / self.mass, torque / self.inertia)
     }
 
+    /// The ball's acceleration in state `s` (m/s²): gravity and the air's.
+    pub fn acceleration(&self, s: &BallState) -> Vector3<f64> {
+        self.derivative(s).1
+    }
+
     /// Advances the state by `dt` (one RK4 step).
     pub fn step(&self, s: &BallState, dt: f64) -> BallState {
         let add = |s: &BallState, k: &(Vector3<f64>, Vector3<f64>, Vector3<f64>), h: f64| BallState {

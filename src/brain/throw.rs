@@ -382,7 +382,25 @@ pub struct ThrowPlan {
     /// (empty before, and for a planner without rollouts): what a late
     /// let-go would have thrown.
     pub probes: Vec<Probe>,
+    /// Whether the chosen swing is beside a cliff in the hand's response
+    /// ([`LET_GO_JUMP`] within [`NEAR_CLIFF`] of its scale).
+    pub beside_cliff: bool,
 }
+
+/// Two rollouts of one swing shape whose imagined balls fly free this far
+/// apart in time (s) let go differently. The arm's swing flies free 6–8 ms
+/// after its release instant (the let-go margin and the fingers' last
+/// contact); near its fastest, a finger can catch the ping-pong ball and
+/// push it for 70 ms, landing it 4–6 cm aside. (The long swing's fingers
+/// carry the ball for 60 ms every time: no jump, no cliff.)
+pub const LET_GO_JUMP: f64 = 0.02;
+
+/// A jump in the let-go this close (in scale: the release speed's
+/// fraction) to the chosen swing puts it beside a cliff: the world's hand
+/// is not the twin's, and a swing clean in the twin 0.15 % below a caught
+/// one was caught in the world 21 times in a row (a ping-pong game on the
+/// seed table, seed 3775962213208117092, before this check).
+pub const NEAR_CLIFF: f64 = 0.01;
 
 fn unreachable(target: &Vector3<f64>, reason: Unreachable) -> Error {
     Error::Unreachable {
@@ -644,12 +662,15 @@ pub fn plan_throw_seed(
         imagined: None,
         finger_lead: cfg.finger_lead,
         probes: Vec::new(),
+        beside_cliff: false,
     })
 }
 
 /// Plans a throw of the held ball into `cup`: with the arm's swing, or if
-/// that cannot reach it, with the swing over every joint. Out of reach of
-/// both, the error gives the long swing's numbers.
+/// that cannot reach it or throws beside a cliff ([`ThrowPlan::beside_cliff`]),
+/// with the swing over every joint. A plan beside a cliff is taken only
+/// where no other shape's is clear of one; out of reach of both, the error
+/// gives the long swing's numbers.
 pub fn plan_throw(
     runner: &Runner,
     imagination: &mut Imagination,
@@ -658,14 +679,22 @@ pub fn plan_throw(
     cfg: &ThrowConfig,
 ) -> Result<ThrowPlan> {
     check_cup(cup, belief.cups.len())?;
-    let mut out_of_reach = None;
+    let (mut out_of_reach, mut beside_cliff) = (None, None);
     for shape in SwingShape::all(cfg, &runner.limits) {
         match plan_with(runner, imagination, cup, belief, cfg, &shape) {
             Err(e @ Error::OutOfReach { .. }) => out_of_reach = Some(e),
+            Ok(plan) if plan.beside_cliff => {
+                log::debug!(
+                    "the {:?} swing at scale {:.5} is beside a cliff",
+                    plan.kind,
+                    plan.scale
+                );
+                beside_cliff.get_or_insert(plan);
+            }
             other => return other,
         }
     }
-    Err(out_of_reach.unwrap_or(Error::NoThrow { cup }))
+    beside_cliff.ok_or(out_of_reach.unwrap_or(Error::NoThrow { cup }))
 }
 
 /// [`plan_throw`] with one swing shape.
@@ -704,6 +733,7 @@ fn plan_with(
         imagined: refined.imagined,
         finger_lead: finger_lead(cfg, belief),
         probes: Vec::new(),
+        beside_cliff: refined.beside_cliff,
     })
 }
 
@@ -737,14 +767,36 @@ impl Anchor {
     }
 }
 
+/// When a rollout's imagined ball flew free after the release instant (s;
+/// NaN if it never let go).
+fn free_after(flight: &Option<ImaginedFlight>) -> f64 {
+    flight.as_ref().map_or(f64::NAN, |f| f.let_go_after)
+}
+
+/// The scales [`NEAR_CLIFF`] either side of `best` (the fastest swing at
+/// most) that no rollout in `tried` (scale, let-go) reached or passed:
+/// the let-go is checked there, and a jump between is taken to lie within
+/// (one cliff, not two close together).
+fn cliff_edges(best: f64, tried: &[(f64, f64)]) -> Vec<f64> {
+    [1.0, -1.0]
+        .into_iter()
+        .filter(|side| !tried.iter().any(|(s, _)| side * (s - best) >= NEAR_CLIFF - 1e-9))
+        .map(|side| (best + side * NEAR_CLIFF).min(1.0))
+        .filter(|edge| (edge - best).abs() > 1e-6)
+        .collect()
+}
+
 /// The best swing the rollouts found.
 struct Refined {
     swing: Swing,
     scale: f64,
     aim_offset: f64,
     miss: f64,
+    /// When its imagined ball flew free after the release instant (s).
+    free_after: f64,
     imagined: Option<ImaginedFlight>,
     rollouts: usize,
+    beside_cliff: bool,
 }
 
 impl Aiming<'_> {
@@ -848,6 +900,8 @@ impl Aiming<'_> {
         let mut aim_offset = 0.0;
         let mut best: Option<Refined> = None;
         let mut rollouts = 0;
+        // Each rollout's scale and when its ball flew free.
+        let mut let_go = Vec::new();
         // A Newton step past the fastest swing is tried at the fastest first:
         // a step can overshoot; only a fastest swing that still falls short
         // makes the cup out of reach.
@@ -873,17 +927,22 @@ impl Aiming<'_> {
             let d = c - self.rim;
             let (along, side) = (d.dot(&dir), d.dot(&lateral));
             let miss = along.hypot(side);
+            let free_after = free_after(&flight);
             log::debug!(
-                "rollout {rollouts}: scale {scale:.5} aim {aim_offset:.5} -> along {along:.4} side {side:.4}"
+                "rollout {rollouts}: scale {scale:.5} aim {aim_offset:.5} -> along {along:.4} side {side:.4}, free {:.1} ms after the release instant",
+                free_after * 1e3
             );
+            let_go.push((scale, free_after));
             if best.as_ref().is_none_or(|b| miss < b.miss) {
                 best = Some(Refined {
                     swing,
                     scale,
                     aim_offset,
                     miss,
+                    free_after,
                     imagined: flight,
                     rollouts: 0,
+                    beside_cliff: false,
                 });
             }
             if miss < self.cfg.tolerance {
@@ -893,7 +952,24 @@ impl Aiming<'_> {
             aim_offset -= side / self.rim.xy().norm();
         }
         let best = best.ok_or(Error::NoThrow { cup: self.cup })?;
-        Ok(Refined { rollouts, ..best })
+        for edge in cliff_edges(best.scale, &let_go) {
+            let swing = self.swing_near(&mut anchor, edge, best.aim_offset)?;
+            rollouts += 1;
+            let (_, flight) = imagination.rollout(runner, self.belief, &swing, lead, self.rim.z, 0.0)?;
+            log::debug!(
+                "cliff probe: scale {edge:.5} free {:.1} ms after the release instant",
+                free_after(&flight) * 1e3
+            );
+            let_go.push((edge, free_after(&flight)));
+        }
+        let beside_cliff = let_go
+            .iter()
+            .any(|(s, f)| (s - best.scale).abs() <= NEAR_CLIFF && (f - best.free_after).abs() > LET_GO_JUMP);
+        Ok(Refined {
+            rollouts,
+            beside_cliff,
+            ..best
+        })
     }
 
     /// The swing at `scale` and `aim_offset` from `anchor`'s wind-up, or,
@@ -1051,9 +1127,11 @@ mod tests {
         assert!((lead - cfg.finger_lead - 0.006).abs() < 1e-12, "{lead}");
     }
 
-    #[test]
-    fn rollouts_from_the_kept_wind_up_are_the_replays_they_replace() -> Result<()> {
-        let knowledge = knowledge::Knowledge::load(BallKind::Seed)?;
+    /// What the robot knows of `ball`, a belief, and a second twin
+    /// standing in for its body: parked, holding the ball where the belief
+    /// says.
+    fn parked(ball: BallKind) -> Result<(knowledge::Knowledge, Belief, Twin)> {
+        let knowledge = knowledge::Knowledge::load(ball)?;
         let belief = Belief {
             ball_in_ee: kinematics::grip_in_ee(),
             cups: knowledge.rack.clone(),
@@ -1061,9 +1139,7 @@ mod tests {
             let_go_late: 0.003,
             ..believing(0.0)
         };
-        // A second twin stands in for the robot's body: parked, holding the
-        // ball where the belief says.
-        let mut body = Twin::load(BallKind::Seed)?;
+        let mut body = Twin::load(ball)?;
         let parked = Observation {
             q: knowledge::PARK_POSE,
             ..body.observe()
@@ -1076,6 +1152,62 @@ mod tests {
             latency_ticks: belief.latency_ticks,
             in_flight: Vec::new(),
         })?;
+        Ok((knowledge, belief, body))
+    }
+
+    #[test]
+    fn a_ping_pong_balls_flight_is_free_once_the_fingers_let_go_not_where_its_drag_is_small() -> Result<()> {
+        // Its drag (3 m/s² at 5 m/s) is no push: the flight starts
+        // milliseconds after the release instant, not near the rims.
+        let (knowledge, belief, mut body) = parked(BallKind::Pingpong)?;
+        let mut runner = Runner::new(&mut body, knowledge.limits);
+        runner.fingers = FINGERS_CLOSED;
+        runner.wait(0.02)?;
+        let cfg = ThrowConfig::default();
+        let mut imagination = Imagination::new(Twin::load(BallKind::Pingpong)?);
+        let shape = SwingShape::arm(&cfg, &knowledge.limits);
+        let dt = runner.period();
+        let swing = swing_for(&belief.cups[4], 0.8, 0.0, &shape, &cfg, &knowledge.limits, dt)?;
+        let (lead, rim_z) = (finger_lead(&cfg, &belief), belief.cups[4].z);
+        let (crossing, flight) = imagination.rollout(&runner, &belief, &swing, lead, rim_z, 0.0)?;
+        let flight = flight.expect("the hand lets go");
+        assert!(crossing.is_some());
+        assert!(
+            (0.0..0.02).contains(&flight.let_go_after),
+            "free {} s after the release instant",
+            flight.let_go_after
+        );
+        // So its start is by the hand, the release state's neighbour.
+        let start = flight.start_state().expect("a path");
+        let nominal = nominal_release(&swing, &belief);
+        assert!(
+            (start.pos - nominal.pos).norm() < 0.1,
+            "{start:?} against {nominal:?}"
+        );
+        Ok(())
+    }
+
+    #[test]
+    fn the_let_go_is_checked_a_cliffs_width_either_side_unless_a_rollout_went_as_far() {
+        // No rollout beside the best: both edges.
+        assert_eq!(
+            cliff_edges(0.9, &[(0.9, 0.008)]),
+            vec![0.9 + NEAR_CLIFF, 0.9 - NEAR_CLIFF]
+        );
+        // One went as far below: the upper edge only.
+        assert_eq!(
+            cliff_edges(0.9, &[(0.885, 0.008), (0.9, 0.008)]),
+            vec![0.9 + NEAR_CLIFF]
+        );
+        // Near the fastest swing, the upper edge is the fastest.
+        assert_eq!(cliff_edges(0.995, &[(0.98, 0.008), (0.995, 0.008)]), vec![1.0]);
+        // At the fastest, only below.
+        assert_eq!(cliff_edges(1.0, &[(1.0, 0.008)]), vec![1.0 - NEAR_CLIFF]);
+    }
+
+    #[test]
+    fn rollouts_from_the_kept_wind_up_are_the_replays_they_replace() -> Result<()> {
+        let (knowledge, belief, mut body) = parked(BallKind::Seed)?;
         let mut runner = Runner::new(&mut body, knowledge.limits);
         runner.fingers = FINGERS_CLOSED;
         runner.wait(0.02)?;
@@ -1106,6 +1238,7 @@ mod tests {
             imagined,
             finger_lead: finger_lead(&cfg, &belief),
             probes: Vec::new(),
+            beside_cliff: false,
         };
         let probes = late_probes(&mut imagination, &runner, &belief, &plan, &cfg)?;
         assert_eq!(probes.len(), 1 + let_go::PROBES.len());

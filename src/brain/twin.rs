@@ -31,8 +31,10 @@ struct Tick {
     held: bool,
 }
 
-/// A ball whose acceleration departs from gravity's by more than this
-/// (m/s²) is being pushed; air drag is at most a few tenths.
+/// A ball whose acceleration departs from the flight model's (gravity and
+/// the air's) by more than this (m/s²) is being pushed. Against gravity
+/// alone a ping-pong ball's drag (3 m/s² at 5 m/s) read as a push to the
+/// end of its flight.
 const FREE_FLIGHT_ACCEL_TOLERANCE: f64 = 2.0;
 
 /// The imagined ball's flight once the hand has let it go.
@@ -213,13 +215,18 @@ impl Twin {
     pub fn flight_since(&self, t: f64) -> Option<ImaginedFlight> {
         let later: Vec<&Tick> = self.trace.iter().filter(|k| k.time >= t - 1e-9).collect();
         let let_go = later.iter().position(|k| !k.held)?;
-        let dt = self.period();
-        let g = Vector3::from(self.scene.sim.model().options().gravity);
-        // The last tick at which the ball accelerates otherwise than under
-        // gravity (drag is a few hundredths of g): a push.
+        let (dt, air) = (self.period(), self.scene.flight_model());
+        // The last tick at which the ball accelerates otherwise than in
+        // free flight: a push.
         let pushed = (let_go.max(1)..later.len().saturating_sub(1)).rev().find(|&k| {
-            let a = (later[k + 1].pos - 2.0 * later[k].pos + later[k - 1].pos) / (dt * dt);
-            (a - g).norm() > FREE_FLIGHT_ACCEL_TOLERANCE
+            let (before, now, after) = (later[k - 1], later[k], later[k + 1]);
+            let a = (after.pos - 2.0 * now.pos + before.pos) / (dt * dt);
+            let free = air.acceleration(&BallState {
+                pos: now.pos,
+                vel: (after.pos - before.pos) / (2.0 * dt),
+                omega: now.spin,
+            });
+            (a - free).norm() > FREE_FLIGHT_ACCEL_TOLERANCE
         });
         let start = pushed.map_or(let_go, |k| k + 1);
         let first = later.get(start)?;
