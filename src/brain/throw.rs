@@ -350,6 +350,10 @@ pub struct Belief {
     /// off the table on its way to the wind-up, turning towards it before
     /// it stops (the lift blended into the wind-up).
     pub lift: Option<Joints>,
+    /// The swings (kind, scale) whose ball it saw the hand catch on its
+    /// way out ([`crate::brain::game::caught`]): a plan of that kind at
+    /// that scale or above, less [`NEAR_CLIFF`], is beside a cliff.
+    pub caught: Vec<(SwingKind, f64)>,
 }
 
 /// The planned throw.
@@ -962,9 +966,17 @@ impl Aiming<'_> {
             );
             let_go.push((edge, free_after(&flight)));
         }
-        let beside_cliff = let_go
+        let jump = let_go
             .iter()
             .any(|(s, f)| (s - best.scale).abs() <= NEAR_CLIFF && (f - best.free_after).abs() > LET_GO_JUMP);
+        // The world's hand catches the ball at faster swings, not slower
+        // (the twin's cliffs, and the world's seen, lie above clean swings).
+        let seen_caught = self
+            .belief
+            .caught
+            .iter()
+            .any(|&(kind, s)| kind == self.shape.kind && best.scale >= s - NEAR_CLIFF);
+        let beside_cliff = jump || seen_caught;
         Ok(Refined {
             rollouts,
             beside_cliff,
@@ -1105,6 +1117,7 @@ mod tests {
             latency_ticks: 0,
             let_go_late: late,
             lift: None,
+            caught: Vec::new(),
         }
     }
 
@@ -1203,6 +1216,38 @@ mod tests {
         assert_eq!(cliff_edges(0.995, &[(0.98, 0.008), (0.995, 0.008)]), vec![1.0]);
         // At the fastest, only below.
         assert_eq!(cliff_edges(1.0, &[(1.0, 0.008)]), vec![1.0 - NEAR_CLIFF]);
+    }
+
+    #[test]
+    fn a_swing_like_one_the_hand_was_seen_to_catch_gives_way_to_the_long_swing() -> Result<()> {
+        let (knowledge, mut belief, mut body) = parked(BallKind::Seed)?;
+        let mut runner = Runner::new(&mut body, knowledge.limits);
+        runner.fingers = FINGERS_CLOSED;
+        runner.wait(0.02)?;
+        let cfg = ThrowConfig::default();
+        let mut imagination = Imagination::new(Twin::load(BallKind::Seed)?);
+        let back = belief.cups.len() - 1;
+        let plan = plan_throw(&runner, &mut imagination, back, &belief, &cfg)?;
+        assert_eq!((plan.kind, plan.beside_cliff), (SwingKind::Arm, false));
+        // Caught just above this plan's scale: within the cliff's width.
+        belief.caught = vec![(SwingKind::Arm, plan.scale + 0.5 * NEAR_CLIFF)];
+        let long = plan_throw(&runner, &mut imagination, back, &belief, &cfg)?;
+        assert_eq!((long.kind, long.beside_cliff), (SwingKind::Full, false));
+        assert!(long.predicted_miss < 0.005, "{}", long.predicted_miss);
+        // Caught well above it, or with the other swing: the arm's again.
+        for caught in [
+            (SwingKind::Arm, plan.scale + 2.0 * NEAR_CLIFF),
+            (SwingKind::Full, 0.3),
+        ] {
+            belief.caught = vec![caught];
+            let again = plan_throw(&runner, &mut imagination, back, &belief, &cfg)?;
+            assert_eq!(
+                (again.kind, again.scale),
+                (SwingKind::Arm, plan.scale),
+                "{caught:?}"
+            );
+        }
+        Ok(())
     }
 
     #[test]
