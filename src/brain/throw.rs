@@ -386,8 +386,10 @@ pub struct ThrowPlan {
     /// (empty before, and for a planner without rollouts): what a late
     /// let-go would have thrown.
     pub probes: Vec<Probe>,
-    /// Whether the chosen swing is beside a cliff in the hand's response
-    /// ([`LET_GO_JUMP`] within [`NEAR_CLIFF`] of its scale).
+    /// Whether the chosen swing is beside a cliff in the hand's response:
+    /// the twin's let-go jumps ([`LET_GO_JUMP`]) within [`NEAR_CLIFF`] of
+    /// its scale, or the game saw a swing of its kind caught
+    /// ([`Belief::caught`]) at most that much faster.
     pub beside_cliff: bool,
 }
 
@@ -790,6 +792,15 @@ fn cliff_edges(best: f64, tried: &[(f64, f64)]) -> Vec<f64> {
         .collect()
 }
 
+/// What the cliff check's rollouts need: the imagined world, the robot's
+/// state to start from, the plan's shared wind-up and the fingers' lead.
+struct CliffProbe<'p, 'r> {
+    imagination: &'p mut Imagination,
+    runner: &'p Runner<'r>,
+    anchor: &'p mut Anchor,
+    lead: f64,
+}
+
 /// The best swing the rollouts found.
 struct Refined {
     swing: Swing,
@@ -956,10 +967,37 @@ impl Aiming<'_> {
             aim_offset -= side / self.rim.xy().norm();
         }
         let best = best.ok_or(Error::NoThrow { cup: self.cup })?;
-        for edge in cliff_edges(best.scale, &let_go) {
-            let swing = self.swing_near(&mut anchor, edge, best.aim_offset)?;
-            rollouts += 1;
-            let (_, flight) = imagination.rollout(runner, self.belief, &swing, lead, self.rim.z, 0.0)?;
+        let probed = CliffProbe {
+            imagination,
+            runner,
+            anchor: &mut anchor,
+            lead,
+        };
+        let (beside_cliff, probes) = self.beside_cliff(probed, &best, let_go)?;
+        Ok(Refined {
+            rollouts: rollouts + probes,
+            beside_cliff,
+            ..best
+        })
+    }
+
+    /// Whether `best` is beside a cliff: the let-go jumps within
+    /// [`NEAR_CLIFF`] of its scale (`let_go`: the rollouts' scales and
+    /// let-go times, and the edges' rolled out where none went as far), or
+    /// a swing of its kind was seen caught at most that much faster. Also
+    /// returns the rollouts it took.
+    fn beside_cliff(
+        &self,
+        p: CliffProbe<'_, '_>,
+        best: &Refined,
+        mut let_go: Vec<(f64, f64)>,
+    ) -> Result<(bool, usize)> {
+        let edges = cliff_edges(best.scale, &let_go);
+        for &edge in &edges {
+            let swing = self.swing_near(p.anchor, edge, best.aim_offset)?;
+            let (_, flight) =
+                p.imagination
+                    .rollout(p.runner, self.belief, &swing, p.lead, self.rim.z, 0.0)?;
             log::debug!(
                 "cliff probe: scale {edge:.5} free {:.1} ms after the release instant",
                 free_after(&flight) * 1e3
@@ -976,12 +1014,7 @@ impl Aiming<'_> {
             .caught
             .iter()
             .any(|&(kind, s)| kind == self.shape.kind && best.scale >= s - NEAR_CLIFF);
-        let beside_cliff = jump || seen_caught;
-        Ok(Refined {
-            rollouts,
-            beside_cliff,
-            ..best
-        })
+        Ok((jump || seen_caught, edges.len()))
     }
 
     /// The swing at `scale` and `aim_offset` from `anchor`'s wind-up, or,
@@ -1169,7 +1202,7 @@ mod tests {
     }
 
     #[test]
-    fn a_ping_pong_balls_flight_is_free_once_the_fingers_let_go_not_where_its_drag_is_small() -> Result<()> {
+    fn a_ping_pong_balls_imagined_flight_is_free_by_the_hand_its_drag_is_no_push() -> Result<()> {
         // Its drag (3 m/s² at 5 m/s) is no push: the flight starts
         // milliseconds after the release instant, not near the rims.
         let (knowledge, belief, mut body) = parked(BallKind::Pingpong)?;
