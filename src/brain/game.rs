@@ -99,24 +99,6 @@ fn throw_frame(p: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>, f64) {
     (along, Vector3::new(-along.y, along.x, 0.0), d)
 }
 
-/// A throw seen coming down this far (m) to the side of the rim it was
-/// aimed at was caught by a finger on its way out, not thrown aside by
-/// what the residuals learn: in 40 ping-pong games on the seed table
-/// (session 14) the 410 other throws seen came down within 2.0 cm of the
-/// rim's side, the 3 caught ones 3.6–10 cm; in 10 seed-ball games on the
-/// regulation table, 106 throws, none caught, the most was 2.7 cm. (A
-/// throw 3 cm aside misses but for a lucky bounce: the seed table's rims
-/// leave a ping-pong ball 2 cm, the regulation table's a seed ball 2.2 cm.)
-pub const CAUGHT_ASIDE: f64 = 0.03;
-
-/// Whether a throw at `rim` seen coming down through the rim's height at
-/// `seen` was caught by the hand on its way out ([`CAUGHT_ASIDE`]).
-pub fn caught(rim: &Vector3<f64>, seen: [f64; 2]) -> bool {
-    let (_, left, _) = throw_frame(rim);
-    let e = Vector3::new(seen[0] - rim.x, seen[1] - rim.y, 0.0);
-    e.dot(&left).abs() > CAUGHT_ASIDE
-}
-
 /// One [`Residual`] per swing: each swing's joints bring their own servo
 /// errors (the arm's swing is joints 2–4 alone, the long one every joint,
 /// the wrists at twice the shoulder's speed), which a shared residual would
@@ -173,16 +155,6 @@ impl Residual {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn a_throw_seen_far_to_the_side_was_caught_one_long_or_short_was_not() {
-        let rim = Vector3::new(1.6, 0.0, 0.11);
-        assert!(caught(&rim, [1.6, -0.04]) && caught(&rim, [1.62, 0.1]));
-        assert!(!caught(&rim, [1.6, 0.02]) && !caught(&rim, [1.5, 0.0]) && !caught(&rim, [1.8, -0.01]));
-        // "Aside" is across the throw: a throw along y.
-        let rim = Vector3::new(0.0, 1.6, 0.11);
-        assert!(caught(&rim, [0.04, 1.6]) && !caught(&rim, [0.0, 1.7]));
-    }
 
     #[test]
     fn the_target_is_the_cup_with_the_most_neighbours_then_the_nearest() {

@@ -88,8 +88,6 @@ pub struct BrainLog {
     pub residual: game::Residuals,
     /// How late its hand lets go, as the game's watched throws showed.
     pub let_go: let_go::LetGo,
-    /// The swings (kind, scale) whose ball it saw the hand catch.
-    pub caught: Vec<(SwingKind, f64)>,
     /// Whether it saw no cup left at its last look.
     pub cleared: bool,
     /// The stages of its work, on its own clock.
@@ -304,7 +302,6 @@ impl<T: ThrowPlanner> Player<T> {
             latency_ticks,
             let_go_late: 0.0,
             lift: Some(plan.lift),
-            caught: Vec::new(),
         })
     }
 
@@ -373,7 +370,6 @@ impl<T: ThrowPlanner> Player<T> {
             };
             misses_in_a_row = 0;
             belief.let_go_late = log.let_go.lateness();
-            belief.caught.clone_from(&log.caught);
             // The best target it can reach: what it learned may put a back
             // cup beyond the limits.
             let mut chosen = None;
@@ -404,11 +400,7 @@ impl<T: ThrowPlanner> Player<T> {
                 }
                 None => None,
             };
-            let thrown = log.throw.as_ref().map(|p| (p.kind, p.scale));
-            let watched = watched.map(|(w, let_go)| match thrown {
-                Some(swing) if game::caught(&rim, w.0) => caught_throw(w, swing, log),
-                _ => self.learn_from(w, let_go, &aimed, swing, &belief, log),
-            });
+            let watched = watched.map(|(w, let_go)| self.learn_from(w, let_go, &aimed, swing, &belief, log));
             log.throws.push(game::ThrowRecord {
                 target,
                 rim: rim.into(),
@@ -566,21 +558,6 @@ impl<T: ThrowPlanner> Player<T> {
         log.throw = Some(plan);
         Ok(())
     }
-}
-
-/// A watched throw the hand caught on its way out (`w`: its landing and
-/// how it was seen): its swing is remembered, and nothing else learned
-/// from it (its flight says nothing of the servos or the air, and its
-/// let-go reading is the catch's).
-fn caught_throw(
-    w: ([f64; 2], observe::SeenFlight, observe::FlightFit),
-    (kind, scale): (SwingKind, f64),
-    log: &mut BrainLog,
-) -> ([f64; 2], observe::SeenFlight) {
-    log::info!("the hand caught the ball (the {kind:?} swing at scale {scale:.5})");
-    log.caught.push((kind, scale));
-    let (seen, how, _) = w;
-    (seen, observe::SeenFlight { caught: true, ..how })
 }
 
 /// The ball's state as planned when the hand lets it go, and when that is

@@ -183,11 +183,6 @@ pub struct SeenFlight {
     /// latency; [`crate::brain::let_go`]), where it could tell.
     #[serde(default)]
     pub let_go_late_s: Option<f64>,
-    /// Whether it came down so far to the side that the hand must have
-    /// caught the ball on its way out ([`crate::brain::game::caught`]):
-    /// then nothing else is learned from it.
-    #[serde(default)]
-    pub caught: bool,
 }
 
 /// Watches a throw released at `release_time` (the robot's clock) whose
@@ -222,7 +217,6 @@ pub fn watch_landing(
             rms_px: f.rms_px,
             drag: f.drag,
             let_go_late_s: None,
-            caught: false,
         };
         Some((f.crossing(flight, rim_z)?, seen, f))
     }))

@@ -350,10 +350,6 @@ pub struct Belief {
     /// off the table on its way to the wind-up, turning towards it before
     /// it stops (the lift blended into the wind-up).
     pub lift: Option<Joints>,
-    /// The swings (kind, scale) whose ball it saw the hand catch on its
-    /// way out ([`crate::brain::game::caught`]): a plan of that kind at
-    /// that scale or above, less [`NEAR_CLIFF`], is beside a cliff.
-    pub caught: Vec<(SwingKind, f64)>,
 }
 
 /// The planned throw.
@@ -386,10 +382,8 @@ pub struct ThrowPlan {
     /// (empty before, and for a planner without rollouts): what a late
     /// let-go would have thrown.
     pub probes: Vec<Probe>,
-    /// Whether the chosen swing is beside a cliff in the hand's response:
-    /// the twin's let-go jumps ([`LET_GO_JUMP`]) within [`NEAR_CLIFF`] of
-    /// its scale, or the game saw a swing of its kind caught
-    /// ([`Belief::caught`]) at most that much faster.
+    /// Whether the chosen swing is beside a cliff in the hand's response
+    /// ([`LET_GO_JUMP`] within [`NEAR_CLIFF`] of its scale).
     pub beside_cliff: bool,
 }
 
@@ -792,15 +786,6 @@ fn cliff_edges(best: f64, tried: &[(f64, f64)]) -> Vec<f64> {
         .collect()
 }
 
-/// What the cliff check's rollouts need: the imagined world, the robot's
-/// state to start from, the plan's shared wind-up and the fingers' lead.
-struct CliffProbe<'p, 'r> {
-    imagination: &'p mut Imagination,
-    runner: &'p Runner<'r>,
-    anchor: &'p mut Anchor,
-    lead: f64,
-}
-
 /// The best swing the rollouts found.
 struct Refined {
     swing: Swing,
@@ -967,54 +952,24 @@ impl Aiming<'_> {
             aim_offset -= side / self.rim.xy().norm();
         }
         let best = best.ok_or(Error::NoThrow { cup: self.cup })?;
-        let probed = CliffProbe {
-            imagination,
-            runner,
-            anchor: &mut anchor,
-            lead,
-        };
-        let (beside_cliff, probes) = self.beside_cliff(probed, &best, let_go)?;
-        Ok(Refined {
-            rollouts: rollouts + probes,
-            beside_cliff,
-            ..best
-        })
-    }
-
-    /// Whether `best` is beside a cliff: the let-go jumps within
-    /// [`NEAR_CLIFF`] of its scale (`let_go`: the rollouts' scales and
-    /// let-go times, and the edges' rolled out where none went as far), or
-    /// a swing of its kind was seen caught at most that much faster. Also
-    /// returns the rollouts it took.
-    fn beside_cliff(
-        &self,
-        p: CliffProbe<'_, '_>,
-        best: &Refined,
-        mut let_go: Vec<(f64, f64)>,
-    ) -> Result<(bool, usize)> {
-        let edges = cliff_edges(best.scale, &let_go);
-        for &edge in &edges {
-            let swing = self.swing_near(p.anchor, edge, best.aim_offset)?;
-            let (_, flight) =
-                p.imagination
-                    .rollout(p.runner, self.belief, &swing, p.lead, self.rim.z, 0.0)?;
+        for edge in cliff_edges(best.scale, &let_go) {
+            let swing = self.swing_near(&mut anchor, edge, best.aim_offset)?;
+            rollouts += 1;
+            let (_, flight) = imagination.rollout(runner, self.belief, &swing, lead, self.rim.z, 0.0)?;
             log::debug!(
                 "cliff probe: scale {edge:.5} free {:.1} ms after the release instant",
                 free_after(&flight) * 1e3
             );
             let_go.push((edge, free_after(&flight)));
         }
-        let jump = let_go
+        let beside_cliff = let_go
             .iter()
             .any(|(s, f)| (s - best.scale).abs() <= NEAR_CLIFF && (f - best.free_after).abs() > LET_GO_JUMP);
-        // The world's hand catches the ball at faster swings, not slower
-        // (the twin's cliffs, and the world's seen, lie above clean swings).
-        let seen_caught = self
-            .belief
-            .caught
-            .iter()
-            .any(|&(kind, s)| kind == self.shape.kind && best.scale >= s - NEAR_CLIFF);
-        Ok((jump || seen_caught, edges.len()))
+        Ok(Refined {
+            rollouts,
+            beside_cliff,
+            ..best
+        })
     }
 
     /// The swing at `scale` and `aim_offset` from `anchor`'s wind-up, or,
@@ -1150,7 +1105,6 @@ mod tests {
             latency_ticks: 0,
             let_go_late: late,
             lift: None,
-            caught: Vec::new(),
         }
     }
 
@@ -1202,7 +1156,7 @@ mod tests {
     }
 
     #[test]
-    fn a_ping_pong_balls_imagined_flight_is_free_by_the_hand_its_drag_is_no_push() -> Result<()> {
+    fn a_ping_pong_balls_flight_is_free_once_the_fingers_let_go_not_where_its_drag_is_small() -> Result<()> {
         // Its drag (3 m/s² at 5 m/s) is no push: the flight starts
         // milliseconds after the release instant, not near the rims.
         let (knowledge, belief, mut body) = parked(BallKind::Pingpong)?;
@@ -1249,38 +1203,6 @@ mod tests {
         assert_eq!(cliff_edges(0.995, &[(0.98, 0.008), (0.995, 0.008)]), vec![1.0]);
         // At the fastest, only below.
         assert_eq!(cliff_edges(1.0, &[(1.0, 0.008)]), vec![1.0 - NEAR_CLIFF]);
-    }
-
-    #[test]
-    fn a_swing_like_one_the_hand_was_seen_to_catch_gives_way_to_the_long_swing() -> Result<()> {
-        let (knowledge, mut belief, mut body) = parked(BallKind::Seed)?;
-        let mut runner = Runner::new(&mut body, knowledge.limits);
-        runner.fingers = FINGERS_CLOSED;
-        runner.wait(0.02)?;
-        let cfg = ThrowConfig::default();
-        let mut imagination = Imagination::new(Twin::load(BallKind::Seed)?);
-        let back = belief.cups.len() - 1;
-        let plan = plan_throw(&runner, &mut imagination, back, &belief, &cfg)?;
-        assert_eq!((plan.kind, plan.beside_cliff), (SwingKind::Arm, false));
-        // Caught just above this plan's scale: within the cliff's width.
-        belief.caught = vec![(SwingKind::Arm, plan.scale + 0.5 * NEAR_CLIFF)];
-        let long = plan_throw(&runner, &mut imagination, back, &belief, &cfg)?;
-        assert_eq!((long.kind, long.beside_cliff), (SwingKind::Full, false));
-        assert!(long.predicted_miss < 0.005, "{}", long.predicted_miss);
-        // Caught well above it, or with the other swing: the arm's again.
-        for caught in [
-            (SwingKind::Arm, plan.scale + 2.0 * NEAR_CLIFF),
-            (SwingKind::Full, 0.3),
-        ] {
-            belief.caught = vec![caught];
-            let again = plan_throw(&runner, &mut imagination, back, &belief, &cfg)?;
-            assert_eq!(
-                (again.kind, again.scale),
-                (SwingKind::Arm, plan.scale),
-                "{caught:?}"
-            );
-        }
-        Ok(())
     }
 
     #[test]
