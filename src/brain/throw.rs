@@ -956,11 +956,12 @@ impl Aiming<'_> {
             let swing = self.swing_near(&mut anchor, edge, best.aim_offset)?;
             rollouts += 1;
             let (_, flight) = imagination.rollout(runner, self.belief, &swing, lead, self.rim.z, 0.0)?;
+            let free_after = free_after(&flight);
             log::debug!(
                 "cliff probe: scale {edge:.5} free {:.1} ms after the release instant",
-                free_after(&flight) * 1e3
+                free_after * 1e3
             );
-            let_go.push((edge, free_after(&flight)));
+            let_go.push((edge, free_after));
         }
         let beside_cliff = let_go
             .iter()
@@ -1156,7 +1157,7 @@ mod tests {
     }
 
     #[test]
-    fn a_ping_pong_balls_flight_is_free_once_the_fingers_let_go_not_where_its_drag_is_small() -> Result<()> {
+    fn a_ping_pong_balls_imagined_flight_is_free_by_the_hand_its_drag_is_no_push() -> Result<()> {
         // Its drag (3 m/s² at 5 m/s) is no push: the flight starts
         // milliseconds after the release instant, not near the rims.
         let (knowledge, belief, mut body) = parked(BallKind::Pingpong)?;
