@@ -9,6 +9,8 @@
 //! gravity and drag law) from a release state it does not know exactly
 //! (the gripper lets go late or early, the hand pushes) and with a drag
 //! scale it does not know (the ball's real drag and the air's density),
+//! and where that does not explain the sightings, with a spin it does not
+//! know (the fingers roll the ball off: a ping-pong ball's spin curves it),
 //! least squares on the sightings' pixel errors, with the plan as a weak
 //! prior. Sightings are taken in time order from high above the rims and
 //! kept while the flight fitted so far explains them: the first one that
@@ -132,6 +134,10 @@ pub struct FitPriors {
     /// tracking error.
     pub position: f64,
     pub velocity: f64,
+    /// The spin (rad/s) against the plan's, where it is fitted: the
+    /// fingers that roll a ball off spin it up to about 10 rad/s unlike
+    /// the plan (the fits of a ping-pong game's long swings).
+    pub spin: f64,
     /// The drag against the nominal, as a factor (the world's drag
     /// coefficient and air density ranges).
     pub drag: f64,
@@ -143,6 +149,7 @@ impl Default for FitPriors {
             pixel: 0.5,
             position: 0.1,
             velocity: 0.5,
+            spin: 30.0,
             drag: 1.0,
         }
     }
@@ -264,6 +271,26 @@ pub fn fit_flight(
     cross_t: f64,
     priors: &FitPriors,
 ) -> Option<FlightFit> {
+    // The spin is freed only where the flight without it is no fit: the
+    // one camera sees a spin about the ball's sideways axis (a lift) much
+    // as it sees drag and depth, so a spin freed on every throw costs the
+    // rest their accuracy (ping-pong landings seen a median 2.3 mm off,
+    // against 1.4 mm).
+    [Unknowns::Flight, Unknowns::FlightAndSpin]
+        .into_iter()
+        .find_map(|unknowns| fit_flight_as(camera, flight, planned, sightings, cross_t, priors, unknowns))
+}
+
+/// [`fit_flight`] with these unknowns.
+fn fit_flight_as(
+    camera: &PinholeCamera,
+    flight: &FlightModel,
+    planned: &BallState,
+    sightings: &[Sighting],
+    cross_t: f64,
+    priors: &FitPriors,
+    unknowns: Unknowns,
+) -> Option<FlightFit> {
     let sure = sightings
         .iter()
         .take_while(|s| s.t <= cross_t - SURELY_FREE)
@@ -286,6 +313,7 @@ pub fn fit_flight(
             &free,
             priors,
             Params::from_state(planned, 1.0),
+            unknowns,
         )?;
         let errors = Problem::new(camera, flight, planned, &free, priors).pixel_errors(&params);
         let (worst, err) = errors
@@ -311,18 +339,18 @@ pub fn fit_flight(
             break;
         }
         free.push(*next);
-        params = least_squares(camera, flight, planned, &free, priors, params)?;
+        params = least_squares(camera, flight, planned, &free, priors, params, unknowns)?;
     }
     let kept = free.len();
     let errors = Problem::new(camera, flight, planned, &free, priors).pixel_errors(&params);
     log::debug!(
-        "flight fit: {} of {} sightings, errors (px) {errors:.2?}",
+        "flight fit ({unknowns:?}): {} of {} sightings, errors (px) {errors:.2?}",
         kept,
         sightings.len()
     );
     let rms_px = rms(&errors);
     Some(FlightFit {
-        start: params.state(planned),
+        start: params.state(),
         drag: params.drag,
         rms_px,
         kept,
@@ -335,22 +363,66 @@ fn rms(errors: &[f64]) -> f64 {
     (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt()
 }
 
-/// The fitted unknowns: the release position and velocity, and the drag
-/// factor.
+/// The fitted unknowns: the release position, velocity and spin, and the
+/// drag factor. The spin is seen through the air's added-mass force
+/// across the ball's path; the fingers that roll the ball off a long
+/// swing spin it unlike the plan.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Params {
     pos: Vector3<f64>,
     vel: Vector3<f64>,
+    omega: Vector3<f64>,
     drag: f64,
 }
 
-const N_PARAMS: usize = 7;
+const N_PARAMS: usize = 10;
+
+/// Which of the [`Params`] a fit frees; the rest stay as planned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Unknowns {
+    /// The release position and velocity and the drag.
+    Flight,
+    /// Those and the spin.
+    FlightAndSpin,
+}
+
+impl Unknowns {
+    /// The freed parameters' indices, with each one's Jacobian step.
+    fn steps(self) -> &'static [(usize, f64)] {
+        const FLIGHT: [(usize, f64); 7] = [
+            (0, 1e-6),
+            (1, 1e-6),
+            (2, 1e-6),
+            (3, 1e-6),
+            (4, 1e-6),
+            (5, 1e-6),
+            (9, 1e-5),
+        ];
+        const WITH_SPIN: [(usize, f64); 10] = [
+            (0, 1e-6),
+            (1, 1e-6),
+            (2, 1e-6),
+            (3, 1e-6),
+            (4, 1e-6),
+            (5, 1e-6),
+            (6, 1e-3),
+            (7, 1e-3),
+            (8, 1e-3),
+            (9, 1e-5),
+        ];
+        match self {
+            Unknowns::Flight => &FLIGHT,
+            Unknowns::FlightAndSpin => &WITH_SPIN,
+        }
+    }
+}
 
 impl Params {
     fn from_state(s: &BallState, drag: f64) -> Params {
         Params {
             pos: s.pos,
             vel: s.vel,
+            omega: s.omega,
             drag,
         }
     }
@@ -359,6 +431,7 @@ impl Params {
         match k {
             0..3 => self.pos[k],
             3..6 => self.vel[k - 3],
+            6..9 => self.omega[k - 6],
             _ => self.drag,
         }
     }
@@ -367,17 +440,17 @@ impl Params {
         match k {
             0..3 => self.pos[k] = v,
             3..6 => self.vel[k - 3] = v,
+            6..9 => self.omega[k - 6] = v,
             _ => self.drag = v,
         }
         self
     }
 
-    /// The ball's state (its spin as planned: the camera cannot see it).
-    fn state(&self, planned: &BallState) -> BallState {
+    fn state(&self) -> BallState {
         BallState {
             pos: self.pos,
             vel: self.vel,
-            omega: planned.omega,
+            omega: self.omega,
         }
     }
 }
@@ -423,7 +496,7 @@ impl<'a> Problem<'a> {
     fn predicted(&self, p: &Params) -> Vec<Option<[f64; 2]>> {
         let model = with_drag(self.flight, p.drag);
         let radius = self.flight.radius;
-        let (h, mut t, mut s) = (1e-3, 0.0, p.state(self.planned));
+        let (h, mut t, mut s) = (1e-3, 0.0, p.state());
         self.sightings
             .iter()
             .map(|sight| {
@@ -460,7 +533,8 @@ impl<'a> Problem<'a> {
         }
         let d_pos = (p.pos - self.planned.pos) / pr.position;
         let d_vel = (p.vel - self.planned.vel) / pr.velocity;
-        r.extend(d_pos.iter().chain(d_vel.iter()));
+        let d_spin = (p.omega - self.planned.omega) / pr.spin;
+        r.extend(d_pos.iter().chain(d_vel.iter()).chain(d_spin.iter()));
         r.push((p.drag - 1.0) / pr.drag);
         Some(DVector::from_vec(r))
     }
@@ -474,17 +548,18 @@ fn least_squares(
     sightings: &[Sighting],
     priors: &FitPriors,
     start: Params,
+    unknowns: Unknowns,
 ) -> Option<Params> {
     let problem = Problem::new(camera, flight, planned, sightings, priors);
-    let steps = [1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-5];
+    let steps = unknowns.steps();
     let mut p = start;
     let mut r = problem.residuals(&p)?;
     let mut lambda = 1e-3;
     for _ in 0..30 {
-        let mut jac = DMatrix::zeros(r.len(), N_PARAMS);
-        for (k, h) in steps.iter().enumerate() {
+        let mut jac = DMatrix::zeros(r.len(), steps.len());
+        for (column, &(k, h)) in steps.iter().enumerate() {
             let rk = problem.residuals(&p.with(k, p.get(k) + h))?;
-            jac.set_column(k, &((rk - &r) / *h));
+            jac.set_column(column, &((rk - &r) / h));
         }
         let jtj = jac.transpose() * &jac;
         let jtr = jac.transpose() * &r;
@@ -496,7 +571,10 @@ fn least_squares(
                 lambda *= 10.0;
                 continue;
             };
-            let trial = (0..N_PARAMS).fold(p, |q, k| q.with(k, q.get(k) + delta[k]));
+            let trial = steps
+                .iter()
+                .zip(delta.iter())
+                .fold(p, |q, (&(k, _), d)| q.with(k, q.get(k) + d));
             match problem.residuals(&trial).filter(|_| trial.drag >= 0.0) {
                 Some(rt) if rt.norm_squared() < cost => {
                     let gain = cost - rt.norm_squared();
@@ -625,6 +703,29 @@ mod tests {
             );
             assert_eq!(fit.left_out, 0);
         }
+    }
+
+    #[test]
+    fn a_ping_pong_ball_spun_unlike_the_plan_is_seen_where_it_truly_lands() {
+        let nominal = flight_model(BallKind::Pingpong);
+        let planned = release();
+        // The fingers rolled it off with 12 rad/s about the vertical: the
+        // air's added mass curves it sideways.
+        let truth = BallState {
+            omega: planned.omega + Vector3::new(0.0, 0.0, 12.0),
+            ..planned
+        };
+        let z = 0.11;
+        let seen = sightings(&truth, &nominal, 0.1, z);
+        let cross_t = nominal.cross_descending(&planned, z, 1e-3, 3.0).unwrap().1;
+        let (cam, priors) = (camera(), FitPriors::default());
+        let fit_as = |u| fit_flight_as(&cam, &nominal, &planned, &seen, cross_t, &priors, u);
+        assert_eq!(fit_as(Unknowns::Flight), None, "the spin must matter here");
+        let fit = fit_flight(&cam, &nominal, &planned, &seen, cross_t, &priors).expect("a fit");
+        let got = fit.crossing(&nominal, z).unwrap();
+        let want = truth_crossing(&truth, &nominal, z);
+        let err = (got[0] - want[0]).hypot(got[1] - want[1]);
+        assert!(err < 0.003, "seen {got:?}, truly {want:?} ({err} m off), {fit:?}");
     }
 
     #[test]
