@@ -470,8 +470,15 @@ impl<T: ThrowPlanner> Player<T> {
         if aim == belief.cups[target] {
             return Ok(plan);
         }
+        // Planned again with the long swing alone: the arm's swing may
+        // reach where the long one's residual aims, short of its own aim,
+        // and thrown there it misses by its own error, every throw.
         belief.cups[target] = aim;
-        self.planner.plan(runner, target, belief, cfg)
+        let long_only = ThrowConfig {
+            arm_swing: false,
+            ..cfg.clone()
+        };
+        self.planner.plan(runner, target, belief, &long_only)
     }
 
     /// Learns from a watched throw of a `kind` swing (landing `w.0` seen

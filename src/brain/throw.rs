@@ -105,15 +105,14 @@ impl SwingShape {
         })
     }
 
-    /// The shapes to try, shortest swing first: the arm's, then (if the
-    /// configuration has one) the long throw's.
+    /// The shapes to try, shortest swing first: the arm's (unless the
+    /// configuration rules it out), then (if it has one) the long throw's.
     pub fn all(cfg: &ThrowConfig, limits: &Limits) -> Vec<SwingShape> {
+        let arm = cfg.arm_swing.then(|| SwingShape::arm(cfg, limits));
         let long = cfg
             .long_release
             .and_then(|r| SwingShape::full(&r, cfg.speed_fraction, limits));
-        std::iter::once(SwingShape::arm(cfg, limits))
-            .chain(long)
-            .collect()
+        arm.into_iter().chain(long).collect()
     }
 }
 
@@ -135,6 +134,8 @@ pub struct ThrowConfig {
     pub iterations: usize,
     /// Stop refining when the predicted miss is below this (m).
     pub tolerance: f64,
+    /// Whether the arm's swing is tried (false: only the long one).
+    pub arm_swing: bool,
     /// The swing over every joint for cups the arm's swing cannot reach.
     pub long_release: Option<LongRelease>,
     /// How long after the release instant the hand is to let go (s), once
@@ -154,6 +155,7 @@ impl Default for ThrowConfig {
             finger_lead: 0.15,
             iterations: 8,
             tolerance: 0.002,
+            arm_swing: true,
             long_release: Some(LONG_RELEASE),
             let_go_margin: let_go::MARGIN,
         }
@@ -1185,6 +1187,27 @@ mod tests {
             (start.pos - nominal.pos).norm() < 0.1,
             "{start:?} against {nominal:?}"
         );
+        Ok(())
+    }
+
+    #[test]
+    fn a_plan_without_the_arms_swing_throws_the_long_one_even_where_the_arm_reaches() -> Result<()> {
+        let (knowledge, belief, mut body) = parked(BallKind::Seed)?;
+        let mut runner = Runner::new(&mut body, knowledge.limits);
+        runner.fingers = FINGERS_CLOSED;
+        runner.wait(0.02)?;
+        let mut imagination = Imagination::new(Twin::load(BallKind::Seed)?);
+        // The front cup: the arm's swing reaches it.
+        let cfg = ThrowConfig::default();
+        let arm = plan_throw(&runner, &mut imagination, 0, &belief, &cfg)?;
+        assert_eq!(arm.kind, SwingKind::Arm);
+        let long_only = ThrowConfig {
+            arm_swing: false,
+            ..cfg
+        };
+        let long = plan_throw(&runner, &mut imagination, 0, &belief, &long_only)?;
+        assert_eq!(long.kind, SwingKind::Full);
+        assert!(long.predicted_miss < long_only.tolerance, "{long:?}");
         Ok(())
     }
 
