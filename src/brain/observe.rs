@@ -129,11 +129,17 @@ fn sight(
 pub struct FitPriors {
     /// A centroid's error (px): the blob's edge pixels under image noise.
     pub pixel: f64,
-    /// The release position (m) and velocity (m/s) against the plan's: the
-    /// gripper's release jitter (tens of ms at 4 m/s) and the swing's
-    /// tracking error.
+    /// The release position along the planned path (m) and the velocity
+    /// (m/s) against the plan's: the gripper's release jitter (tens of ms
+    /// at 4 m/s) and the swing's tracking error.
     pub position: f64,
     pub velocity: f64,
+    /// The release position across the planned path (m): a late or early
+    /// hand moves the ball along its path, while across it the hand's
+    /// place is known from the joints and only the fingers' push moves it.
+    /// Without it, a flight high under the regulation table's camera
+    /// (2.8 m) was seen up to 6 cm along the throw towards the plan.
+    pub position_across: f64,
     /// The spin (rad/s) against the plan's, where it is fitted: the
     /// fingers that roll a ball off spin it up to about 10 rad/s unlike
     /// the plan (the fits of a ping-pong game's long swings).
@@ -148,6 +154,7 @@ impl Default for FitPriors {
         FitPriors {
             pixel: 0.5,
             position: 0.1,
+            position_across: 0.02,
             velocity: 0.5,
             spin: 30.0,
             drag: 1.0,
@@ -531,10 +538,14 @@ impl<'a> Problem<'a> {
             r.push((q[0] - s.centroid[0]) / pr.pixel);
             r.push((q[1] - s.centroid[1]) / pr.pixel);
         }
-        let d_pos = (p.pos - self.planned.pos) / pr.position;
+        let d_pos = p.pos - self.planned.pos;
+        let way = self.planned.vel.normalize();
+        let along = d_pos.dot(&way);
+        let across = (d_pos - way * along) / pr.position_across;
+        r.push(along / pr.position);
         let d_vel = (p.vel - self.planned.vel) / pr.velocity;
         let d_spin = (p.omega - self.planned.omega) / pr.spin;
-        r.extend(d_pos.iter().chain(d_vel.iter()).chain(d_spin.iter()));
+        r.extend(across.iter().chain(d_vel.iter()).chain(d_spin.iter()));
         r.push((p.drag - 1.0) / pr.drag);
         Some(DVector::from_vec(r))
     }
@@ -618,7 +629,17 @@ mod tests {
     /// Sightings of the flight from `truth` under `flight`, every frame,
     /// with Gaussian centroid noise, while in view and above `z_end`.
     fn sightings(truth: &BallState, flight: &FlightModel, noise_px: f64, z_end: f64) -> Vec<Sighting> {
-        let cam = camera();
+        sightings_from(&camera(), truth, flight, noise_px, z_end)
+    }
+
+    /// [`sightings`] through `cam`.
+    fn sightings_from(
+        cam: &PinholeCamera,
+        truth: &BallState,
+        flight: &FlightModel,
+        noise_px: f64,
+        z_end: f64,
+    ) -> Vec<Sighting> {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
         let mut gauss = || {
             let (u1, u2): (f64, f64) = (rng.random::<f64>().max(1e-12), rng.random());
@@ -627,7 +648,7 @@ mod tests {
         let (mut s, mut t, mut out) = (*truth, 0.0, Vec::new());
         let mut next = 0.0;
         while s.pos.z > z_end {
-            if t >= next - 1e-9 && in_view(&cam, &s.pos, flight.radius) {
+            if t >= next - 1e-9 && in_view(cam, &s.pos, flight.radius) {
                 let c = cam.sphere_centroid(&s.pos, flight.radius).unwrap();
                 out.push(Sighting {
                     t,
@@ -726,6 +747,40 @@ mod tests {
         let want = truth_crossing(&truth, &nominal, z);
         let err = (got[0] - want[0]).hypot(got[1] - want[1]);
         assert!(err < 0.003, "seen {got:?}, truly {want:?} ({err} m off), {fit:?}");
+    }
+
+    #[test]
+    fn a_late_release_under_the_regulation_tables_high_camera_is_seen_where_it_lands() {
+        let nominal = flight_model(BallKind::Seed);
+        let cam = PinholeCamera::from_pose(640, 480, 40.0, Vector3::new(1.12, 0.0, 2.8), Matrix3::identity());
+        let planned = BallState {
+            pos: Vector3::new(-0.22, 0.0, 0.75),
+            vel: Vector3::new(4.6, 0.0, 2.4),
+            omega: Vector3::zeros(),
+        };
+        let z = 0.13;
+        for late in [0.004, 0.008] {
+            // The hand let go late: farther along the hand's path, and
+            // slower (the arm brakes from its release instant: 2 % in 5 ms).
+            let truth = BallState {
+                pos: planned.pos + planned.vel * late,
+                vel: planned.vel * (1.0 - 4.0 * late),
+                ..planned
+            };
+            let seen = sightings_from(&cam, &truth, &nominal, 0.1, z);
+            let cross_t = nominal.cross_descending(&planned, z, 1e-3, 3.0).unwrap().1;
+            let fit =
+                fit_flight(&cam, &nominal, &planned, &seen, cross_t, &FitPriors::default()).expect("a fit");
+            let got = fit.crossing(&nominal, z).unwrap();
+            let want = truth_crossing(&truth, &nominal, z);
+            let err = (got[0] - want[0]).hypot(got[1] - want[1]);
+            assert!(err < 0.003, "{late} s late: seen {got:?}, truly {want:?}");
+            let p = truth_crossing(&planned, &nominal, z);
+            assert!(
+                (p[0] - want[0]).hypot(p[1] - want[1]) > 0.015,
+                "the plan must be off"
+            );
+        }
     }
 
     #[test]
