@@ -393,34 +393,25 @@ enum Unknowns {
     FlightAndSpin,
 }
 
+/// Each parameter's forward-difference step for the Jacobian, in
+/// [`Params::get`]'s order.
+const STEPS: [f64; N_PARAMS] = [1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-3, 1e-3, 1e-3, 1e-5];
+
 impl Unknowns {
-    /// The freed parameters' indices, with each one's Jacobian step.
-    fn steps(self) -> &'static [(usize, f64)] {
-        const FLIGHT: [(usize, f64); 7] = [
-            (0, 1e-6),
-            (1, 1e-6),
-            (2, 1e-6),
-            (3, 1e-6),
-            (4, 1e-6),
-            (5, 1e-6),
-            (9, 1e-5),
-        ];
-        const WITH_SPIN: [(usize, f64); 10] = [
-            (0, 1e-6),
-            (1, 1e-6),
-            (2, 1e-6),
-            (3, 1e-6),
-            (4, 1e-6),
-            (5, 1e-6),
-            (6, 1e-3),
-            (7, 1e-3),
-            (8, 1e-3),
-            (9, 1e-5),
-        ];
+    /// Whether the fit frees parameter `k` ([`Params::get`]'s index).
+    fn frees(self, k: usize) -> bool {
         match self {
-            Unknowns::Flight => &FLIGHT,
-            Unknowns::FlightAndSpin => &WITH_SPIN,
+            Unknowns::Flight => !(6..9).contains(&k),
+            Unknowns::FlightAndSpin => true,
         }
+    }
+
+    /// The freed parameters' indices, with each one's Jacobian step.
+    fn steps(self) -> Vec<(usize, f64)> {
+        (0..N_PARAMS)
+            .filter(|&k| self.frees(k))
+            .map(|k| (k, STEPS[k]))
+            .collect()
     }
 }
 

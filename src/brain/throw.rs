@@ -1158,57 +1158,65 @@ mod tests {
         Ok((knowledge, belief, body))
     }
 
+    /// Runs `f` on [`parked`]'s twin with the fingers closed on the ball,
+    /// and an imagination of the same ball to roll swings out in.
+    fn holding(
+        ball: BallKind,
+        f: impl FnOnce(&knowledge::Knowledge, &Belief, &mut Runner, &mut Imagination) -> Result<()>,
+    ) -> Result<()> {
+        let (knowledge, belief, mut body) = parked(ball)?;
+        let mut runner = Runner::new(&mut body, knowledge.limits);
+        runner.fingers = FINGERS_CLOSED;
+        runner.wait(0.02)?;
+        let mut imagination = Imagination::new(Twin::load(ball)?);
+        f(&knowledge, &belief, &mut runner, &mut imagination)
+    }
+
     #[test]
     fn a_ping_pong_balls_imagined_flight_is_free_by_the_hand_its_drag_is_no_push() -> Result<()> {
         // Its drag (3 m/s² at 5 m/s) is no push: the flight starts
         // milliseconds after the release instant, not near the rims.
-        let (knowledge, belief, mut body) = parked(BallKind::Pingpong)?;
-        let mut runner = Runner::new(&mut body, knowledge.limits);
-        runner.fingers = FINGERS_CLOSED;
-        runner.wait(0.02)?;
-        let cfg = ThrowConfig::default();
-        let mut imagination = Imagination::new(Twin::load(BallKind::Pingpong)?);
-        let shape = SwingShape::arm(&cfg, &knowledge.limits);
-        let dt = runner.period();
-        let swing = swing_for(&belief.cups[4], 0.8, 0.0, &shape, &cfg, &knowledge.limits, dt)?;
-        let (lead, rim_z) = (finger_lead(&cfg, &belief), belief.cups[4].z);
-        let (crossing, flight) = imagination.rollout(&runner, &belief, &swing, lead, rim_z, 0.0)?;
-        let flight = flight.expect("the hand lets go");
-        assert!(crossing.is_some());
-        assert!(
-            (0.0..0.02).contains(&flight.let_go_after),
-            "free {} s after the release instant",
-            flight.let_go_after
-        );
-        // So its start is by the hand, the release state's neighbour.
-        let start = flight.start_state().expect("a path");
-        let nominal = nominal_release(&swing, &belief);
-        assert!(
-            (start.pos - nominal.pos).norm() < 0.1,
-            "{start:?} against {nominal:?}"
-        );
-        Ok(())
+        holding(BallKind::Pingpong, |knowledge, belief, runner, imagination| {
+            let cfg = ThrowConfig::default();
+            let shape = SwingShape::arm(&cfg, &knowledge.limits);
+            let dt = runner.period();
+            let swing = swing_for(&belief.cups[4], 0.8, 0.0, &shape, &cfg, &knowledge.limits, dt)?;
+            let (lead, rim_z) = (finger_lead(&cfg, belief), belief.cups[4].z);
+            let (crossing, flight) = imagination.rollout(runner, belief, &swing, lead, rim_z, 0.0)?;
+            let flight = flight.expect("the hand lets go");
+            assert!(crossing.is_some());
+            assert!(
+                (0.0..0.02).contains(&flight.let_go_after),
+                "free {} s after the release instant",
+                flight.let_go_after
+            );
+            // So its start is by the hand, the release state's neighbour.
+            let start = flight.start_state().expect("a path");
+            let nominal = nominal_release(&swing, belief);
+            assert!(
+                (start.pos - nominal.pos).norm() < 0.1,
+                "{start:?} against {nominal:?}"
+            );
+            Ok(())
+        })
     }
 
     #[test]
     fn a_plan_without_the_arms_swing_throws_the_long_one_even_where_the_arm_reaches() -> Result<()> {
-        let (knowledge, belief, mut body) = parked(BallKind::Seed)?;
-        let mut runner = Runner::new(&mut body, knowledge.limits);
-        runner.fingers = FINGERS_CLOSED;
-        runner.wait(0.02)?;
-        let mut imagination = Imagination::new(Twin::load(BallKind::Seed)?);
-        // The front cup: the arm's swing reaches it.
-        let cfg = ThrowConfig::default();
-        let arm = plan_throw(&runner, &mut imagination, 0, &belief, &cfg)?;
-        assert_eq!(arm.kind, SwingKind::Arm);
-        let long_only = ThrowConfig {
-            arm_swing: false,
-            ..cfg
-        };
-        let long = plan_throw(&runner, &mut imagination, 0, &belief, &long_only)?;
-        assert_eq!(long.kind, SwingKind::Full);
-        assert!(long.predicted_miss < long_only.tolerance, "{long:?}");
-        Ok(())
+        holding(BallKind::Seed, |_, belief, runner, imagination| {
+            // The front cup: the arm's swing reaches it.
+            let cfg = ThrowConfig::default();
+            let arm = plan_throw(runner, imagination, 0, belief, &cfg)?;
+            assert_eq!(arm.kind, SwingKind::Arm);
+            let long_only = ThrowConfig {
+                arm_swing: false,
+                ..cfg
+            };
+            let long = plan_throw(runner, imagination, 0, belief, &long_only)?;
+            assert_eq!(long.kind, SwingKind::Full);
+            assert!(long.predicted_miss < long_only.tolerance, "{long:?}");
+            Ok(())
+        })
     }
 
     #[test]
@@ -1231,55 +1239,52 @@ mod tests {
 
     #[test]
     fn rollouts_from_the_kept_wind_up_are_the_replays_they_replace() -> Result<()> {
-        let (knowledge, belief, mut body) = parked(BallKind::Seed)?;
-        let mut runner = Runner::new(&mut body, knowledge.limits);
-        runner.fingers = FINGERS_CLOSED;
-        runner.wait(0.02)?;
-        let cfg = ThrowConfig::default();
-        let mut imagination = Imagination::new(Twin::load(BallKind::Seed)?);
-        let shape = SwingShape::arm(&cfg, &knowledge.limits);
-        let swing = swing_for(
-            &belief.cups[4],
-            0.9,
-            0.0,
-            &shape,
-            &cfg,
-            &knowledge.limits,
-            runner.period(),
-        )?;
-        let (lead, rim_z) = (finger_lead(&cfg, &belief), belief.cups[4].z);
-        let (_, imagined) = imagination.rollout(&runner, &belief, &swing, lead, rim_z, 0.0)?;
-        let plan = ThrowPlan {
-            cup: 4,
-            kind: shape.kind,
-            swing: swing.clone(),
-            scale: 0.9,
-            aim_offset: 0.0,
-            release_pos: Vector3::zeros(),
-            release_vel: Vector3::zeros(),
-            predicted_miss: 0.0,
-            rollouts: 1,
-            imagined,
-            finger_lead: finger_lead(&cfg, &belief),
-            probes: Vec::new(),
-            beside_cliff: false,
-        };
-        let probes = late_probes(&mut imagination, &runner, &belief, &plan, &cfg)?;
-        assert_eq!(probes.len(), 1 + let_go::PROBES.len());
-        for (probe, late) in probes[1..].iter().zip(let_go::PROBES) {
-            // A fresh imagination replays the wind-up.
-            let mut fresh = Imagination::new(Twin::load(BallKind::Seed)?);
-            let (_, replayed) = fresh.rollout(&runner, &belief, &swing, lead, rim_z, late)?;
-            let replayed = replayed.expect("the replayed probe flies");
-            // Bit for bit: the snapshot is the state the replay reaches.
-            assert_eq!(probe.late, late);
-            assert_eq!(probe.after, replayed.let_go_after, "late {late}");
-            assert_eq!(Some(probe.start), replayed.start_state(), "late {late}");
-        }
-        // And the lateness reached the imagined hand: the later probes fly
-        // free later (the early one is pushed by the opening fingers).
-        let afters: Vec<f64> = probes.iter().map(|p| p.after).collect();
-        assert!(afters[2] < afters[3] && afters[3] < afters[4], "{afters:?}");
-        Ok(())
+        holding(BallKind::Seed, |knowledge, belief, runner, imagination| {
+            let cfg = ThrowConfig::default();
+            let shape = SwingShape::arm(&cfg, &knowledge.limits);
+            let swing = swing_for(
+                &belief.cups[4],
+                0.9,
+                0.0,
+                &shape,
+                &cfg,
+                &knowledge.limits,
+                runner.period(),
+            )?;
+            let (lead, rim_z) = (finger_lead(&cfg, belief), belief.cups[4].z);
+            let (_, imagined) = imagination.rollout(runner, belief, &swing, lead, rim_z, 0.0)?;
+            let plan = ThrowPlan {
+                cup: 4,
+                kind: shape.kind,
+                swing: swing.clone(),
+                scale: 0.9,
+                aim_offset: 0.0,
+                release_pos: Vector3::zeros(),
+                release_vel: Vector3::zeros(),
+                predicted_miss: 0.0,
+                rollouts: 1,
+                imagined,
+                finger_lead: finger_lead(&cfg, belief),
+                probes: Vec::new(),
+                beside_cliff: false,
+            };
+            let probes = late_probes(imagination, runner, belief, &plan, &cfg)?;
+            assert_eq!(probes.len(), 1 + let_go::PROBES.len());
+            for (probe, late) in probes[1..].iter().zip(let_go::PROBES) {
+                // A fresh imagination replays the wind-up.
+                let mut fresh = Imagination::new(Twin::load(BallKind::Seed)?);
+                let (_, replayed) = fresh.rollout(runner, belief, &swing, lead, rim_z, late)?;
+                let replayed = replayed.expect("the replayed probe flies");
+                // Bit for bit: the snapshot is the state the replay reaches.
+                assert_eq!(probe.late, late);
+                assert_eq!(probe.after, replayed.let_go_after, "late {late}");
+                assert_eq!(Some(probe.start), replayed.start_state(), "late {late}");
+            }
+            // And the lateness reached the imagined hand: the later probes fly
+            // free later (the early one is pushed by the opening fingers).
+            let afters: Vec<f64> = probes.iter().map(|p| p.after).collect();
+            assert!(afters[2] < afters[3] && afters[3] < afters[4], "{afters:?}");
+            Ok(())
+        })
     }
 }
