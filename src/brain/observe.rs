@@ -283,21 +283,25 @@ pub fn fit_flight(
     // as it sees drag and depth, so a spin freed on every throw costs the
     // rest their accuracy (ping-pong landings seen a median 2.3 mm off,
     // against 1.4 mm).
+    let setting = Setting {
+        camera,
+        flight,
+        planned,
+        priors,
+    };
     [Unknowns::Flight, Unknowns::FlightAndSpin]
         .into_iter()
-        .find_map(|unknowns| fit_flight_as(camera, flight, planned, sightings, cross_t, priors, unknowns))
+        .find_map(|unknowns| fit_flight_as(&setting, sightings, cross_t, unknowns))
 }
 
 /// [`fit_flight`] with these unknowns.
 fn fit_flight_as(
-    camera: &PinholeCamera,
-    flight: &FlightModel,
-    planned: &BallState,
+    setting: &Setting,
     sightings: &[Sighting],
     cross_t: f64,
-    priors: &FitPriors,
     unknowns: Unknowns,
 ) -> Option<FlightFit> {
+    let planned = setting.planned;
     let sure = sightings
         .iter()
         .take_while(|s| s.t <= cross_t - SURELY_FREE)
@@ -314,15 +318,11 @@ fn fit_flight_as(
         // last one astray (towards the camera, where a flight that images
         // the same is shorter).
         let params = least_squares(
-            camera,
-            flight,
-            planned,
-            &free,
-            priors,
+            &setting.problem(&free),
             Params::from_state(planned, 1.0),
             unknowns,
         )?;
-        let errors = Problem::new(camera, flight, planned, &free, priors).pixel_errors(&params);
+        let errors = setting.problem(&free).pixel_errors(&params);
         let (worst, err) = errors
             .iter()
             .copied()
@@ -341,15 +341,15 @@ fn fit_flight_as(
     // the ball hit something.
     let leaves = (JOINS_RMS * sure_rms).clamp(JOINS_MIN_PX, LEAVES_PX);
     for next in &sightings[sure..] {
-        let one = Problem::new(camera, flight, planned, std::slice::from_ref(next), priors);
+        let one = setting.problem(std::slice::from_ref(next));
         if one.pixel_errors(&params)[0] > leaves {
             break;
         }
         free.push(*next);
-        params = least_squares(camera, flight, planned, &free, priors, params, unknowns)?;
+        params = least_squares(&setting.problem(&free), params, unknowns)?;
     }
     let kept = free.len();
-    let errors = Problem::new(camera, flight, planned, &free, priors).pixel_errors(&params);
+    let errors = setting.problem(&free).pixel_errors(&params);
     log::debug!(
         "flight fit ({unknowns:?}): {} of {} sightings, errors (px) {errors:.2?}",
         kept,
@@ -462,6 +462,28 @@ fn with_drag(flight: &FlightModel, k: f64) -> FlightModel {
     }
 }
 
+/// What a fit holds fixed whichever sightings it takes: the camera, the
+/// robot's flight model, the planned release and the priors.
+struct Setting<'a> {
+    camera: &'a PinholeCamera,
+    flight: &'a FlightModel,
+    planned: &'a BallState,
+    priors: &'a FitPriors,
+}
+
+impl Setting<'_> {
+    /// The least-squares problem of these sightings.
+    fn problem<'p>(&'p self, sightings: &'p [Sighting]) -> Problem<'p> {
+        Problem {
+            camera: self.camera,
+            flight: self.flight,
+            planned: self.planned,
+            sightings,
+            priors: self.priors,
+        }
+    }
+}
+
 /// The least-squares problem: whitened residuals of the sightings and the
 /// priors.
 struct Problem<'a> {
@@ -472,23 +494,7 @@ struct Problem<'a> {
     priors: &'a FitPriors,
 }
 
-impl<'a> Problem<'a> {
-    fn new(
-        camera: &'a PinholeCamera,
-        flight: &'a FlightModel,
-        planned: &'a BallState,
-        sightings: &'a [Sighting],
-        priors: &'a FitPriors,
-    ) -> Problem<'a> {
-        Problem {
-            camera,
-            flight,
-            planned,
-            sightings,
-            priors,
-        }
-    }
-
+impl Problem<'_> {
     /// Where the fitted flight images at each sighting's time (`None` for a
     /// ball behind the camera).
     fn predicted(&self, p: &Params) -> Vec<Option<[f64; 2]>> {
@@ -543,16 +549,7 @@ impl<'a> Problem<'a> {
 }
 
 /// Levenberg–Marquardt from `start`, with a forward-difference Jacobian.
-fn least_squares(
-    camera: &PinholeCamera,
-    flight: &FlightModel,
-    planned: &BallState,
-    sightings: &[Sighting],
-    priors: &FitPriors,
-    start: Params,
-    unknowns: Unknowns,
-) -> Option<Params> {
-    let problem = Problem::new(camera, flight, planned, sightings, priors);
+fn least_squares(problem: &Problem, start: Params, unknowns: Unknowns) -> Option<Params> {
     let steps = unknowns.steps();
     let mut p = start;
     let mut r = problem.residuals(&p)?;
@@ -731,7 +728,13 @@ mod tests {
         let seen = sightings(&truth, &nominal, 0.1, z);
         let cross_t = nominal.cross_descending(&planned, z, 1e-3, 3.0).unwrap().1;
         let (cam, priors) = (camera(), FitPriors::default());
-        let fit_as = |u| fit_flight_as(&cam, &nominal, &planned, &seen, cross_t, &priors, u);
+        let setting = Setting {
+            camera: &cam,
+            flight: &nominal,
+            planned: &planned,
+            priors: &priors,
+        };
+        let fit_as = |u| fit_flight_as(&setting, &seen, cross_t, u);
         assert_eq!(fit_as(Unknowns::Flight), None, "the spin must matter here");
         let fit = fit_flight(&cam, &nominal, &planned, &seen, cross_t, &priors).expect("a fit");
         let got = fit.crossing(&nominal, z).unwrap();
