@@ -471,35 +471,29 @@ struct Setting<'a> {
     priors: &'a FitPriors,
 }
 
-impl Setting<'_> {
+impl<'a> Setting<'a> {
     /// The least-squares problem of these sightings.
-    fn problem<'p>(&'p self, sightings: &'p [Sighting]) -> Problem<'p> {
+    fn problem<'p>(&'p self, sightings: &'p [Sighting]) -> Problem<'p, 'a> {
         Problem {
-            camera: self.camera,
-            flight: self.flight,
-            planned: self.planned,
+            setting: self,
             sightings,
-            priors: self.priors,
         }
     }
 }
 
 /// The least-squares problem: whitened residuals of the sightings and the
 /// priors.
-struct Problem<'a> {
-    camera: &'a PinholeCamera,
-    flight: &'a FlightModel,
-    planned: &'a BallState,
-    sightings: &'a [Sighting],
-    priors: &'a FitPriors,
+struct Problem<'p, 'a> {
+    setting: &'p Setting<'a>,
+    sightings: &'p [Sighting],
 }
 
-impl Problem<'_> {
+impl Problem<'_, '_> {
     /// Where the fitted flight images at each sighting's time (`None` for a
     /// ball behind the camera).
     fn predicted(&self, p: &Params) -> Vec<Option<[f64; 2]>> {
-        let model = with_drag(self.flight, p.drag);
-        let radius = self.flight.radius;
+        let model = with_drag(self.setting.flight, p.drag);
+        let radius = self.setting.flight.radius;
         let (h, mut t, mut s) = (1e-3, 0.0, p.state());
         self.sightings
             .iter()
@@ -509,7 +503,7 @@ impl Problem<'_> {
                     t += h;
                 }
                 let at = model.step(&s, sight.t - t);
-                self.camera.sphere_centroid(&at.pos, radius)
+                self.setting.camera.sphere_centroid(&at.pos, radius)
             })
             .collect()
     }
@@ -528,20 +522,20 @@ impl Problem<'_> {
     }
 
     fn residuals(&self, p: &Params) -> Option<DVector<f64>> {
-        let pr = self.priors;
+        let pr = self.setting.priors;
         let mut r = Vec::with_capacity(2 * self.sightings.len() + N_PARAMS);
         for (q, s) in self.predicted(p).iter().zip(self.sightings) {
             let q = (*q)?;
             r.push((q[0] - s.centroid[0]) / pr.pixel);
             r.push((q[1] - s.centroid[1]) / pr.pixel);
         }
-        let d_pos = p.pos - self.planned.pos;
-        let way = self.planned.vel.normalize();
+        let d_pos = p.pos - self.setting.planned.pos;
+        let way = self.setting.planned.vel.normalize();
         let along = d_pos.dot(&way);
         let across = (d_pos - way * along) / pr.position_across;
         r.push(along / pr.position);
-        let d_vel = (p.vel - self.planned.vel) / pr.velocity;
-        let d_spin = (p.omega - self.planned.omega) / pr.spin;
+        let d_vel = (p.vel - self.setting.planned.vel) / pr.velocity;
+        let d_spin = (p.omega - self.setting.planned.omega) / pr.spin;
         r.extend(across.iter().chain(d_vel.iter()).chain(d_spin.iter()));
         r.push((p.drag - 1.0) / pr.drag);
         Some(DVector::from_vec(r))
