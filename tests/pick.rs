@@ -465,15 +465,60 @@ fn a_blend_through_a_reversal_eases_the_first_move_within_the_limits() {
 }
 
 /// The descent onto the ball starting as the move over it decelerates, for
-/// the balls of 200 seeds from the parking pose: within the limits at every
-/// millisecond, at the grasp at its end, sooner than the two moves one
-/// after the other; and lower than 6 cm above the grasp (where the
-/// fingertips, 27.5 mm beyond the grip point, come down past the seed
-/// ball's top) the hand is at most 2 mm further aside than the descent
-/// alone takes it (well inside the 8 mm the fingers leave around the
-/// ball's widest part on the way down).
+/// the balls of 200 seeds, from the parking pose and (on both tables) from
+/// the calibration's last pose, where a `play` episode's reach starts: within
+/// the limits at every millisecond, at the grasp at its end, sooner than the
+/// two moves one after the other; and lower than 6 cm above the grasp
+/// (where the fingertips, 27.5 mm beyond the grip point, come down past the
+/// seed ball's top) the hand is at most 2 mm further aside than the descent
+/// alone takes it (well inside the 8 mm the fingers leave around the ball's
+/// widest part on the way down). From the calibration's last pose the
+/// straight way over each ball never takes the arm lower than it is there
+/// ([`clearance::stays_above`]), so the reach goes straight, not by the
+/// parking pose.
 #[test]
 fn the_descent_blends_into_the_approach_above_the_ball() {
+    use beerpong::brain::calibration::{CalibrationConfig, tour};
+    use beerpong::brain::knowledge::{Knowledge, PARK_POSE, READY_POSE};
+    use beerpong::layout::{Layout, Rack, Table};
+    let mut starts = vec![("parked", PARK_POSE)];
+    for table in [Table::Seed, Table::Regulation] {
+        let k = Knowledge::for_layout(BallKind::Seed, Layout::new(table, Rack::Ten)).unwrap();
+        let last = *tour(&k, &CalibrationConfig::default(), READY_POSE)
+            .last()
+            .unwrap();
+        starts.push((
+            if table == Table::Seed {
+                "toured, seed table"
+            } else {
+                "toured, regulation"
+            },
+            last,
+        ));
+    }
+    for (name, start) in starts {
+        let (least_saved, worst_aside, worst_excess, lowest_margin) = blended_descents_from(start);
+        eprintln!(
+            "descent into the approach, {name}: at least {least_saved:.3} s saved; below 6 cm at most {worst_aside:.4} m aside, {worst_excess:.5} m more than the descent alone; the way over the ball at least {lowest_margin:.4} m above the approach's lowest point"
+        );
+        assert!(least_saved > 0.0, "{name}");
+        assert!(worst_excess <= 0.002, "{name}: {worst_excess} m");
+        if name != "parked" {
+            assert!(
+                lowest_margin >= -1e-3,
+                "{name}: the reach would go by the parking pose"
+            );
+        }
+    }
+}
+
+/// For [`the_descent_blends_into_the_approach_above_the_ball`], over the
+/// balls of 200 seeds of both kinds, from `start`: the least time the blend
+/// saves, how far aside below 6 cm the hand goes at worst and how much
+/// more than the descent alone, and the least margin by which the way over
+/// the ball stays above the approach's lowest point.
+fn blended_descents_from(start: [f64; 6]) -> (f64, f64, f64, f64) {
+    use beerpong::brain::clearance::lowest_point;
     use beerpong::brain::control::Blend;
     use beerpong::brain::kinematics::{Joints, grip_position};
     use beerpong::brain::knowledge::PARK_POSE;
@@ -481,12 +526,21 @@ fn the_descent_blends_into_the_approach_above_the_ball() {
     let fractions = (cfg.speed_fraction, cfg.speed_fraction * pick::DESCENT_SHARE);
     let lim = scaled(&l, cfg.speed_fraction);
     let (mut least_saved, mut worst_excess, mut worst_aside) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+    let (mut lowest_margin, mut most_delayed) = (f64::INFINITY, 0.0f64);
     for seed in 0..200 {
         for kind in [BallKind::Seed, BallKind::Pingpong] {
             let balls = placement::ball_positions(seed, kind, &PlacementConfig::default()).unwrap();
             let plan = pick::plan_pick(&balls, &cfg).unwrap();
-            let b = Blend::fastest(PARK_POSE, plan.approach, plan.grasp, &l, fractions, dt).unwrap();
+            let b = pick::reach_blend(start, &plan, &l, &cfg, dt).unwrap();
+            let fastest = Blend::fastest(start, plan.approach, plan.grasp, &l, fractions, dt).unwrap();
+            if start == PARK_POSE {
+                assert_eq!(
+                    b, fastest,
+                    "seed {seed}: from the parking pose the descent is not put off"
+                );
+            }
             least_saved = least_saved.min(b.first.duration + b.second.duration - b.duration());
+            most_delayed = most_delayed.max(b.second_starts - fastest.second_starts);
             let grasped = grip_position(&plan.grasp);
             let aside_low = |q: Joints| {
                 let p = grip_position(&q) - grasped;
@@ -502,13 +556,87 @@ fn the_descent_blends_into_the_approach_above_the_ball() {
             worst_excess = worst_excess.max(blended - alone);
             worst_aside = worst_aside.max(blended);
             assert_eq!(b.sample(b.duration()).0, plan.grasp);
+            let at_approach = lowest_point(&plan.approach, 0.0);
+            let way = (0..=500).map(|k| {
+                let s = k as f64 / 500.0;
+                let q: Joints = std::array::from_fn(|i| start[i] + s * (plan.approach[i] - start[i]));
+                lowest_point(&q, 0.0)
+            });
+            lowest_margin = lowest_margin.min(way.fold(f64::INFINITY, f64::min) - at_approach);
         }
     }
-    eprintln!(
-        "descent into the approach: at least {least_saved:.3} s saved; below 6 cm at most {worst_aside:.4} m aside, {worst_excess:.5} m more than the descent alone"
-    );
-    assert!(least_saved > 0.0);
-    assert!(worst_excess <= 0.002, "{worst_excess} m");
+    eprintln!("the descent put off by at most {most_delayed:.3} s");
+    (least_saved, worst_aside, worst_excess, lowest_margin)
+}
+
+/// The reach from where the calibration leaves the arm, played pose by pose
+/// in the world's own model (its collision geometry, not the brain's
+/// kinematic bounds) for the balls of 60 seeds on each table: until the
+/// hand is 6 cm over the grasp, nothing of the arm touches either ball,
+/// and nothing touches the ball it is not reaching for at all.
+#[test]
+fn the_reach_from_the_calibration_touches_no_ball() {
+    use beerpong::brain::calibration::{CalibrationConfig, tour};
+    use beerpong::brain::kinematics::grip_position;
+    use beerpong::brain::knowledge::{Knowledge, READY_POSE};
+    use beerpong::layout::{Layout, Rack, Table};
+    let (l, cfg, dt) = (limits(), PickConfig::default(), 1e-3);
+    for table in [Table::Seed, Table::Regulation] {
+        let layout = Layout::new(table, Rack::Ten);
+        let k = Knowledge::for_layout(BallKind::Seed, layout).unwrap();
+        let start = *tour(&k, &CalibrationConfig::default(), READY_POSE)
+            .last()
+            .unwrap();
+        let mut scene = Scene::load_layout(BallKind::Seed, layout).unwrap();
+        for seed in 0..60 {
+            let balls = placement::set_up(&mut scene, seed, &PlacementConfig::default()).unwrap();
+            let plan = pick::plan_pick(&balls, &cfg).unwrap();
+            let other = balls
+                .iter()
+                .position(|b| (b - plan.target).norm() > 1e-9)
+                .unwrap();
+            let reach = pick::reach_blend(start, &plan, &l, &cfg, dt).unwrap();
+            let grasped = grip_position(&plan.grasp);
+            for step in 0..=(reach.duration() / 0.005) as usize {
+                let q = reach.sample(step as f64 * 0.005).0;
+                let high = grip_position(&q).z - grasped.z >= 0.06;
+                scene.set_arm_pose(&q);
+                scene.sim.forward().unwrap();
+                let ids = &scene.ids;
+                for (a, b) in scene.sim.contact_geoms() {
+                    for (i, ball) in ids.balls.iter().enumerate() {
+                        let with = if a == ball.geom {
+                            b
+                        } else if b == ball.geom {
+                            a
+                        } else {
+                            continue;
+                        };
+                        let on_table = with == ids.table_top;
+                        assert!(
+                            on_table || (i != other && !high),
+                            "{table:?}, seed {seed}: ball {i} touched at {:.3} s of the reach",
+                            step as f64 * 0.005
+                        );
+                    }
+                }
+            }
+            if seed == 0 {
+                // The check sees a touch: the other ball where the palm is at the grasp.
+                scene
+                    .place_ball(1 - other, Vector3::new(20.0, 0.0, 0.025))
+                    .unwrap();
+                scene
+                    .place_ball(other, grasped + Vector3::new(0.0, 0.0, 0.03))
+                    .unwrap();
+                scene.set_arm_pose(&plan.grasp);
+                scene.sim.forward().unwrap();
+                let g = scene.ids.balls[other].geom;
+                let touched = scene.sim.contact_geoms().iter().any(|&(a, b)| a == g || b == g);
+                assert!(touched, "{table:?}: a ball in the hand is not seen as touched");
+            }
+        }
+    }
 }
 
 /// From where every swing's follow-through stops (slow and fast, aimed

@@ -533,19 +533,26 @@ fn a_ball_near_the_edge_of_a_narrow_table_is_found_when_the_table_is_known() {
     assert_eq!(known.balls.len(), 2);
 }
 
-/// The brain looks with the arm at its parking pose: the camera must see
-/// every spot of the placement region whole (the nearest to the arm and the
-/// sides), and nothing of the arm that looks like a ball (the marker in the
-/// hand), on either table.
+/// The brain looks with the arm at its parking pose, or at the ready pose
+/// it starts in (`knowledge::out_of_view`): the camera must see every spot
+/// of the placement region whole (the nearest to the arm and the sides),
+/// and nothing of the arm that looks like a ball (the marker in the hand),
+/// on either table.
 #[test]
 fn the_parked_arm_hides_no_ball_and_shows_no_ball_colour() {
-    use beerpong::brain::knowledge::PARK_POSE;
+    use beerpong::brain::knowledge::{PARK_POSE, READY_POSE, out_of_view};
     use beerpong::layout::{Layout, Rack, Table};
+    // The world starts its episodes where the brain believes it stands ready.
+    assert_eq!(placement::HOME_POSE, READY_POSE);
+    assert!(out_of_view(&READY_POSE) && out_of_view(&PARK_POSE));
     let region = PlacementConfig::default();
-    for table in [Table::Seed, Table::Regulation] {
+    for (table, pose) in [Table::Seed, Table::Regulation]
+        .into_iter()
+        .flat_map(|t| [(t, PARK_POSE), (t, READY_POSE)])
+    {
         let mut scene = Scene::load_layout(BallKind::Seed, Layout::new(table, Rack::Ten)).unwrap();
         placement::set_up(&mut scene, 1, &region).unwrap();
-        scene.set_arm_pose(&PARK_POSE);
+        scene.set_arm_pose(&pose);
         let t = table.spec();
         let cfg = DetectorConfig {
             table_top: Some([t.near_end, t.far_end(), -0.5 * t.width, 0.5 * t.width]),
@@ -559,7 +566,10 @@ fn the_parked_arm_hides_no_ball_and_shows_no_ball_colour() {
             perception::locate(&frame, BallKind::Seed, table_top_z(scene), &cfg).balls
         };
         let away = look(&mut scene, Vector3::new(20.0, 1.0, 0.025));
-        assert!(away.is_empty(), "{table:?}: the parked arm is seen as {away:?}");
+        assert!(
+            away.is_empty(),
+            "{table:?}: the arm at {pose:?} is seen as {away:?}"
+        );
         let max_y = 0.5 * t.width - 0.03 - 0.025;
         let mut seen = 0;
         for r in [region.min_radius, region.max_radius] {
@@ -570,11 +580,11 @@ fn the_parked_arm_hides_no_ball_and_shows_no_ball_colour() {
                     continue;
                 }
                 let found = look(&mut scene, spot);
-                assert_eq!(found.len(), 1, "{table:?}, ball at {spot:?}: {found:?}");
+                assert_eq!(found.len(), 1, "{table:?}, {pose:?}, ball at {spot:?}: {found:?}");
                 let err = (Vector3::from(found[0].position) - spot).norm();
                 assert!(
                     err < 1.5e-3,
-                    "{table:?}, ball at {spot:?}: {:.2} mm off",
+                    "{table:?}, {pose:?}, ball at {spot:?}: {:.2} mm off",
                     err * 1e3
                 );
                 seen += 1;

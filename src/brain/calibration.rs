@@ -201,6 +201,24 @@ fn distance(a: &Joints, b: &Joints) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum()
 }
 
+/// The poses that show the marker to the nominal camera at each of
+/// `cfg.ball_targets` that the arm can reach from `start` and keep clear
+/// of the table, in the order it goes through them.
+pub fn tour(knowledge: &Knowledge, cfg: &CalibrationConfig, start: Joints) -> Vec<Joints> {
+    let (w, h) = cfg.image_size;
+    let camera = nominal_camera(knowledge.layout.table, w, h).position;
+    let mut at = start;
+    let mut poses = Vec::new();
+    for target in &cfg.ball_targets {
+        let pose = presenting_pose(target, &knowledge.marker_in_ee, &camera);
+        if let Some(q) = clear_solution(&pose, &at, knowledge.table_top_z, cfg.clearance) {
+            poses.push(q);
+            at = q;
+        }
+    }
+    poses
+}
+
 /// Shows the hand's marker to the camera at each of `cfg.ball_targets`,
 /// measures, and fits the camera. Poses the arm cannot reach, or where the
 /// marker is not wholly in view, are skipped.
@@ -211,11 +229,7 @@ pub fn calibrate(runner: &mut Runner, knowledge: &Knowledge, cfg: &CalibrationCo
     let nominal = nominal_camera(knowledge.layout.table, w, h);
     runner.fingers = FINGERS_OPEN;
     let mut observations = Vec::new();
-    for target in &cfg.ball_targets {
-        let pose = presenting_pose(target, ball_in_ee, &nominal.position);
-        let Some(q) = clear_solution(&pose, &runner.hold, knowledge.table_top_z, cfg.clearance) else {
-            continue;
-        };
+    for q in tour(knowledge, cfg, runner.hold) {
         runner.move_to(q, cfg.speed_fraction)?;
         runner.wait(cfg.settle_s)?;
         let q = runner.sense().q;

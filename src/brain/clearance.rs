@@ -39,6 +39,14 @@ pub fn move_is_clear(start: &Joints, goal: &Joints, table_z: f64, clearance: f64
     })
 }
 
+/// Whether the straight joint-space move from `start` to `goal` keeps the
+/// arm at least as high above the table as it is at `goal` (to within a
+/// millimetre): a reach that passes nothing lower than where it ends, 10
+/// cm over a ball, passes over every ball.
+pub fn stays_above(start: &Joints, goal: &Joints, table_z: f64) -> bool {
+    move_is_clear(start, goal, table_z, lowest_point(goal, table_z) - 1e-3)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

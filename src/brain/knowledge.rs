@@ -23,9 +23,8 @@ use nalgebra::Vector3;
 /// from the camera), all behind the table's near edge as the camera sees
 /// it. The reaches that start here, to 10 cm over a ball anywhere on the
 /// placement region at 90 % of the limits, take 0.57 s on average and 0.78
-/// s at most (the base's turn to the side); from the upright pose
-/// (`world::placement::HOME_POSE`, where the world starts its episodes)
-/// they took 0.94 and 1.08 s (the elbow's 1.7–2.5 rad).
+/// s at most (the base's turn to the side); from the upright
+/// [`READY_POSE`] they took 0.94 and 1.08 s (the elbow's 1.7–2.5 rad).
 pub const PARK_POSE: Joints = [
     0.0,
     -2.3,
@@ -34,6 +33,29 @@ pub const PARK_POSE: Joints = [
     -std::f64::consts::FRAC_PI_2,
     std::f64::consts::FRAC_PI_2,
 ];
+
+/// Where the arm is left standing when a program starts: upright, the
+/// shoulder lifted a quarter turn and wrist 1 back a quarter turn, as the
+/// operator's manual has it (the world starts its episodes there). It is
+/// out of the overhead camera's view of the balls, as the parking pose is
+/// (`tests/vision.rs` checks both).
+pub const READY_POSE: Joints = [
+    0.0,
+    -std::f64::consts::FRAC_PI_2,
+    0.0,
+    -std::f64::consts::FRAC_PI_2,
+    0.0,
+    0.0,
+];
+
+/// Whether the arm at `q` (as the encoders read it) stands where it is
+/// known to hide no ball from the camera: within 0.01 rad of the parking or
+/// the ready pose at every joint (the encoders scatter by 1e-4 rad).
+pub fn out_of_view(q: &Joints) -> bool {
+    [PARK_POSE, READY_POSE]
+        .iter()
+        .any(|pose| pose.iter().zip(q).all(|(a, b)| (a - b).abs() <= 0.01))
+}
 
 /// Everything the brain knows before it looks, loaded once from its own files.
 #[derive(Debug, Clone)]

@@ -32,7 +32,7 @@ use crate::brain::calibration::{CalibrationConfig, calibrate};
 use crate::brain::control::TrackingStats;
 
 use crate::brain::knowledge::{Knowledge, PARK_POSE};
-use crate::brain::perception::CameraFrame;
+use crate::brain::perception::{CameraFrame, Snapshot};
 use crate::brain::pick::{PickConfig, PickPlan};
 use crate::brain::rack::{RackMemory, RackView};
 use crate::brain::runner::Runner;
@@ -187,11 +187,33 @@ impl<T: ThrowPlanner> Player<T> {
         &self.knowledge
     }
 
-    /// Measures the latency, calibrates the camera, parks, looks at the
-    /// table and picks.
+    /// Looks at the table, measures the latency, calibrates the camera and
+    /// picks. Where the arm starts out of the camera's view
+    /// ([`knowledge::out_of_view`]) the look comes first and the reach
+    /// starts where the calibration left the arm; else it parks and looks
+    /// after the calibration.
     fn calibrate_look_pick(&mut self, runner: &mut Runner, log: &mut BrainLog) -> Result<Belief> {
+        let first = self.look_first(runner)?;
         let camera = self.prepare(runner, log)?;
-        self.look_and_pick(runner, &camera, log)
+        let (frame, seen) = match first {
+            Some(shot) => self.seen_in(shot.through(&camera)),
+            None => {
+                self.park(runner)?;
+                self.glance(runner, &camera)?
+            }
+        };
+        let cups = self.rack_from(&seen);
+        log.cups = Some(cups.clone());
+        self.pick_from(runner, &frame, cups, log)
+    }
+
+    /// The image of a look taken where the arm stands, if it stands out of
+    /// the camera's view.
+    fn look_first(&self, runner: &mut Runner) -> Result<Option<Snapshot>> {
+        if !knowledge::out_of_view(&runner.sense().q) {
+            return Ok(None);
+        }
+        Ok(Some(self.snapshot(runner)?))
     }
 
     /// Measures the command latency and calibrates the camera; returns the
@@ -215,47 +237,35 @@ impl<T: ThrowPlanner> Player<T> {
         Ok(camera)
     }
 
-    /// Parks, looks at the table, picks the nearest ball.
-    fn look_and_pick(
-        &mut self,
-        runner: &mut Runner,
-        camera: &PinholeCamera,
-        log: &mut BrainLog,
-    ) -> Result<Belief> {
-        let (frame, cups) = self.look_at_table(runner, camera)?;
-        log.cups = Some(cups.clone());
-        self.pick_from(runner, &frame, cups, log)
-    }
-
-    /// Parks and looks: the image and the cups (the rack it was told as
-    /// seen, or the rims it sees).
-    fn look_at_table(
-        &mut self,
-        runner: &mut Runner,
-        camera: &PinholeCamera,
-    ) -> Result<(CameraFrame, Vec<Vector3<f64>>)> {
-        self.park(runner)?;
-        let (frame, seen) = self.glance(runner, camera)?;
+    /// The cups: the rack it was told as `seen`, or the rims it sees.
+    fn rack_from(&self, seen: &[DetectedCup]) -> Vec<Vector3<f64>> {
         let told = &self.knowledge.rack;
-        let cups = if told.is_empty() {
-            crate::brain::perception::rack_as_seen(&seen)
+        if told.is_empty() {
+            crate::brain::perception::rack_as_seen(seen)
         } else {
-            crate::brain::perception::rack_present(told, &seen, RACK_SEARCH_RADIUS).0
-        };
-        Ok((frame, cups))
+            crate::brain::perception::rack_present(told, seen, RACK_SEARCH_RADIUS).0
+        }
     }
 
-    /// Parks and looks at the rack a game has left, against the one it
-    /// remembers ([`RackMemory::look`]: looking again before it believes
-    /// the rack changed).
+    /// Looks at the rack a game has left, against the one it remembers
+    /// ([`RackMemory::look`]: looking again before it believes the rack
+    /// changed): in the `first` image if one was taken, else (and for any
+    /// look after it) parked.
     fn look_at_rack(
         &mut self,
         runner: &mut Runner,
         camera: &PinholeCamera,
         rack: &mut RackMemory,
+        first: Option<Snapshot>,
     ) -> Result<(CameraFrame, RackView)> {
-        self.park(runner)?;
-        rack.look(|| self.glance(runner, camera))
+        let mut first = first.map(|shot| self.seen_in(shot.through(camera)));
+        rack.look(|| match first.take() {
+            Some(seen) => Ok(seen),
+            None => {
+                self.park(runner)?;
+                self.glance(runner, camera)
+            }
+        })
     }
 
     /// To the parking pose, out of the camera's view, unless it is there.
@@ -270,12 +280,21 @@ impl<T: ThrowPlanner> Player<T> {
     /// A look from where it stands, after [`LOOK_SETTLE`] still: the
     /// image and the rims in it.
     fn glance(&self, runner: &mut Runner, camera: &PinholeCamera) -> Result<(CameraFrame, Vec<DetectedCup>)> {
+        Ok(self.seen_in(self.snapshot(runner)?.through(camera)))
+    }
+
+    /// An image from where it stands, after [`LOOK_SETTLE`] still.
+    fn snapshot(&self, runner: &mut Runner) -> Result<Snapshot> {
         runner.enter(Phase::Look);
-        let k = &self.knowledge;
         runner.wait(LOOK_SETTLE)?;
-        let frame = crate::brain::pick::look(runner, camera)?;
+        crate::brain::pick::snapshot(runner, self.camera_size)
+    }
+
+    /// The rims in `frame`.
+    fn seen_in(&self, frame: CameraFrame) -> (CameraFrame, Vec<DetectedCup>) {
+        let k = &self.knowledge;
         let seen = crate::brain::perception::locate_cups(&frame, &k.cup, k.table_top_z, &self.cups);
-        Ok((frame, seen))
+        (frame, seen)
     }
 
     /// Picks the nearest ball seen in `frame` (closing the fingers on it;
@@ -319,6 +338,7 @@ impl<T: ThrowPlanner> Player<T> {
         calls: &[String],
         log: &mut BrainLog,
     ) -> Result<()> {
+        let mut first = self.look_first(runner)?;
         let camera = self.prepare(runner, log)?;
         let k = &self.knowledge;
         let track = TRACK_RADIUS_RIMS * k.cup.rim_radius;
@@ -327,7 +347,7 @@ impl<T: ThrowPlanner> Player<T> {
         // Throws in a row at each cup that left it standing.
         let mut missed_at: Vec<usize> = Vec::new();
         while log.throws.len() < max_throws {
-            let (frame, view) = self.look_at_rack(runner, &camera, &mut rack)?;
+            let (frame, view) = self.look_at_rack(runner, &camera, &mut rack, first.take())?;
             if view.renamed {
                 log::info!("the rack changed: {} cups, named afresh", view.rims.len());
                 log.reracks_seen.push(game::RerackSeen {

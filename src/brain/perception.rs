@@ -17,6 +17,25 @@ pub struct CameraFrame {
     pub render_ms: f64,
 }
 
+/// An overhead image taken before the brain knew its camera (the look it
+/// takes before the calibration): a [`CameraFrame`] once it does.
+pub struct Snapshot {
+    pub image: RgbImage,
+    /// Time the image took to arrive (ms).
+    pub render_ms: f64,
+}
+
+impl Snapshot {
+    /// The image seen through `camera` (the calibration's, at the image's size).
+    pub fn through(self, camera: &PinholeCamera) -> CameraFrame {
+        CameraFrame {
+            image: self.image,
+            camera: camera.clone(),
+            render_ms: self.render_ms,
+        }
+    }
+}
+
 /// Brain: locates balls of the known radius on the known table top.
 pub fn locate(frame: &CameraFrame, ball: BallKind, table_z: f64, cfg: &DetectorConfig) -> Detections {
     detect_balls(&frame.image, &frame.camera, ball.radius(), table_z, cfg)

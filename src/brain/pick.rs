@@ -1,9 +1,12 @@
 //! Picking a ball up, using only what the robot senses: the overhead
 //! camera (detector, with the camera as calibrated) and its joint encoders.
 
+use crate::brain::clearance;
+use crate::brain::control::Blend;
 use crate::brain::kinematics::{self, Joints};
-use crate::brain::knowledge::Knowledge;
-use crate::brain::perception::{self, CameraFrame};
+use crate::brain::knowledge::{Knowledge, PARK_POSE};
+use crate::brain::limits::Limits;
+use crate::brain::perception::{self, CameraFrame, Snapshot};
 use crate::brain::runner::{FINGERS_OPEN, Runner};
 use crate::brain::timeline::Phase;
 use crate::brain::vision::{DetectorConfig, PinholeCamera};
@@ -66,6 +69,16 @@ pub const SETTLE_BEFORE_CLOSING: f64 = 0.2;
 /// The descent onto the ball uses this share of the moves' speed fraction.
 pub const DESCENT_SHARE: f64 = 0.5;
 
+/// Below this height over the grasp (m) the hand keeps to the descent's
+/// own line: the fingertips, 27.5 mm beyond the grip point, come down past
+/// the seed ball's top there.
+pub const LOW_OVER_GRASP: f64 = 0.06;
+
+/// How much further aside (m) from the grasp point than the descent alone
+/// the hand may be below [`LOW_OVER_GRASP`]: well inside the 8 mm the open
+/// fingers leave around the ball's widest part on the way down.
+pub const ASIDE_TOLERANCE: f64 = 0.002;
+
 /// What the brain decided to grasp.
 #[derive(Debug, Clone, Copy)]
 pub struct PickPlan {
@@ -104,17 +117,21 @@ fn pick_at(target: Vector3<f64>, cfg: &PickConfig) -> Result<PickPlan> {
 
 /// An overhead image with the camera as the brain knows it.
 pub fn look(runner: &mut Runner, camera: &PinholeCamera) -> Result<CameraFrame> {
+    Ok(snapshot(runner, (camera.width, camera.height))?.through(camera))
+}
+
+/// An overhead image of `size`, before the brain knows its camera.
+pub fn snapshot(runner: &mut Runner, size: (u32, u32)) -> Result<Snapshot> {
     let t = Instant::now();
-    let image = runner.capture(camera.width, camera.height)?;
-    Ok(CameraFrame {
+    let image = runner.capture(size.0, size.1)?;
+    Ok(Snapshot {
         image,
-        camera: camera.clone(),
         render_ms: t.elapsed().as_secs_f64() * 1e3,
     })
 }
 
-/// From an image taken with the arm parked out of view: plans, reaches the
-/// nearest ball and closes the fingers around it. Returns the plan and the
+/// From an image taken with the arm out of view: plans, reaches the
+/// nearest ball (from where the arm stands, or by the parking pose) and closes the fingers around it. Returns the plan and the
 /// other balls seen.
 pub fn reach_and_close(
     runner: &mut Runner,
@@ -132,12 +149,19 @@ pub fn reach_and_close(
     let dets = perception::locate(frame, knowledge.ball, knowledge.table_top_z, &detector);
     let detected: Vec<Vector3<f64>> = dets.balls.iter().map(|d| Vector3::from(d.position)).collect();
     let plan = plan_pick(&detected, cfg)?;
-    // Act.
+    // Act: by the parking pose where the straight way over the ball would
+    // take the arm lower than it will be there.
+    if runner.hold != PARK_POSE
+        && !clearance::stays_above(&runner.hold, &plan.approach, knowledge.table_top_z)
+    {
+        runner.enter(Phase::Park);
+        runner.move_to(PARK_POSE, cfg.speed_fraction)?;
+    }
     runner.enter(Phase::Reach);
     runner.fingers = FINGERS_OPEN;
     // Over the ball, and down onto it as the move there ends.
-    let fractions = (cfg.speed_fraction, cfg.speed_fraction * DESCENT_SHARE);
-    runner.move_through(plan.approach, plan.grasp, fractions, Phase::Reach)?;
+    let reach = reach_blend(runner.hold, &plan, &runner.limits, cfg, runner.period())?;
+    runner.follow_blend(&reach, Phase::Reach)?;
     runner.enter(Phase::Grasp);
     let ready = finger_angle_with_gap(knowledge.ball.radius(), cfg.ready_finger_gap);
     settle_with_fingers_at(runner, ready)?;
@@ -147,6 +171,51 @@ pub fn reach_and_close(
         .filter(|p| (p - plan.target).norm() > 1e-9)
         .collect();
     Ok((plan, others))
+}
+
+/// The reach from `start` over the ball and down onto it (`plan`): the
+/// descent starts as soon as the move over the ball lets it within the
+/// limits ([`Blend::fastest`]), or later, 5 ms at a time, until the hand
+/// keeps to the descent's line ([`keeps_to_descent`]). From the parking
+/// pose it starts at once; from farther (where the calibration leaves the
+/// arm) the longer move's deceleration would carry the hand aside on the
+/// way down.
+pub fn reach_blend(
+    start: Joints,
+    plan: &PickPlan,
+    limits: &Limits,
+    cfg: &PickConfig,
+    dt: f64,
+) -> Result<Blend> {
+    let fractions = (cfg.speed_fraction, cfg.speed_fraction * DESCENT_SHARE);
+    let mut blend = Blend::fastest(start, plan.approach, plan.grasp, limits, fractions, dt)?;
+    let scaled = limits.scaled(cfg.speed_fraction);
+    let later = (0.005 / dt).round().max(1.0) * dt;
+    // One move after the other (the second starting as the first ends)
+    // keeps to the line and the limits.
+    while blend.second_starts < blend.first.duration
+        && !(blend.within(&scaled) && keeps_to_descent(&blend, dt))
+    {
+        blend.second_starts = (blend.second_starts + later).min(blend.first.duration);
+    }
+    Ok(blend)
+}
+
+/// Whether, below [`LOW_OVER_GRASP`] over the grasp, `blend`'s hand is at
+/// most [`ASIDE_TOLERANCE`] further aside from the grasp point than the
+/// descent (its second move) alone takes it; sampled every `dt`.
+pub fn keeps_to_descent(blend: &Blend, dt: f64) -> bool {
+    let grasped = kinematics::grip_position(&blend.second.goal);
+    let aside_low = |q: Joints| {
+        let p = kinematics::grip_position(&q) - grasped;
+        if p.z < LOW_OVER_GRASP { p.xy().norm() } else { 0.0 }
+    };
+    let samples =
+        |duration: f64| (0..=(duration / dt).ceil() as usize).map(move |k| (k as f64 * dt).min(duration));
+    let alone = samples(blend.second.duration)
+        .map(|t| aside_low(blend.second.sample(t).0))
+        .fold(0.0, f64::max);
+    samples(blend.duration()).all(|t| aside_low(blend.sample(t).0) <= alone + ASIDE_TOLERANCE)
 }
 
 /// Holds the arm still for [`SETTLE_BEFORE_CLOSING`] while the finger

@@ -250,8 +250,15 @@ impl<'a> Runner<'a> {
         fractions: (f64, f64),
         then: Phase,
     ) -> Result<Blend> {
+        let blend = Blend::fastest(self.hold, via, goal, &self.limits, fractions, self.period())?;
+        self.follow_blend(&blend, then)?;
+        Ok(blend)
+    }
+
+    /// Follows `blend` (which must start where the arm is held); enters
+    /// `then` when its second move starts.
+    pub fn follow_blend(&mut self, blend: &Blend, then: Phase) -> Result<()> {
         let dt = self.period();
-        let blend = Blend::fastest(self.hold, via, goal, &self.limits, fractions, dt)?;
         let turn = (blend.second_starts / dt).round() as usize;
         log::debug!(
             "moves of {:.3} s and {:.3} s blended: the second starts {:.3} s before the first ends",
@@ -263,8 +270,8 @@ impl<'a> Runner<'a> {
         self.track(1..=turn, |t| blend.sample(t))?;
         self.enter(then);
         self.track(turn + 1..=steps, |t| blend.sample(t))?;
-        self.hold = goal;
-        Ok(blend)
+        self.hold = blend.second.goal;
+        Ok(())
     }
 
     /// Holds the last commanded position for `seconds`.

@@ -11,7 +11,8 @@ pub enum Phase {
     Setup,
     /// To the parking pose (out of the camera's view).
     Park,
-    /// Still at the parking pose, one image.
+    /// Still out of the camera's view (parked, or ready where the arm
+    /// starts), one image.
     Look,
     /// Over the ball and down to it, fingers opening.
     Reach,
@@ -107,7 +108,8 @@ impl Cycle {
 
     /// Pick to release: the unbroken run of [`Phase::CYCLE`] spans that
     /// ends at `release` (in a game the arm parks while the ball boy
-    /// works, so there the run starts at the look).
+    /// works, so there the run starts at the look; where the first look
+    /// came before the calibration, it starts at the reach).
     pub fn pick_to_release(spans: &[Span], release: f64) -> Option<Cycle> {
         let before: Vec<&Span> = spans.iter().filter(|s| s.start < release).collect();
         let run = before
