@@ -10,6 +10,7 @@ use crate::brain::throw::Planner;
 use crate::brain::timeline::Cycle;
 use crate::brain::{Brain, Goal};
 use crate::error::Result;
+use crate::harness::landing::Descent;
 use crate::harness::video::Recorder;
 use crate::io::{Body, Command, Observation, Window};
 use crate::layout::Layout;
@@ -40,7 +41,7 @@ pub struct Outcome {
     pub landed_cup: Option<usize>,
     /// Where its free flight came down through a cup rim's height (x, y).
     /// A ball that touches something first, coming down within
-    /// [`RIM_BAND`] above that height (a rim's top, a cup's wall), is
+    /// [`crate::harness::landing::RIM_BAND`] above that height (a rim's top, a cup's wall), is
     /// followed on from its last free step as it would have flown: the
     /// touch deflects it, and where the deflected ball later came down
     /// (rolled over the rim, 2–5 cm on) is not where it was thrown.
@@ -48,24 +49,10 @@ pub struct Outcome {
     /// Every cup's rim centre at the release (taken cups included).
     #[serde(skip)]
     rims: Vec<Vector3<f64>>,
-    /// The world's gravity (m/s²).
+    /// The flight followed down to the rims' height.
     #[serde(skip)]
-    gravity: Vector3<f64>,
-    /// The last step's velocity (m/s) and the last free step's
-    /// acceleration (m/s²): gravity and the air's forces.
-    #[serde(skip)]
-    last_velocity: Option<Vector3<f64>>,
-    #[serde(skip)]
-    free_accel: Option<Vector3<f64>>,
+    descent: Descent,
 }
-
-/// Height above the rims within which a touch is one of a rim (or a cup's
-/// top): more than any ball's radius.
-const RIM_BAND: f64 = 0.06;
-/// An acceleration this far (m/s²) from gravity's is a touch: the air's
-/// forces on a ping-pong ball at 8 m/s are under 10 m/s², a rim's
-/// hundreds.
-const TOUCH_ACCEL: f64 = 30.0;
 
 /// A re-rack of a game (ground truth).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -86,28 +73,8 @@ impl Outcome {
     /// One step of the ball from `before` to `p`, `dt` seconds: where its
     /// free flight comes down through the rims' height `rim_z`.
     fn note_descent(&mut self, before: &Vector3<f64>, p: &Vector3<f64>, rim_z: f64, dt: f64) {
-        let v = (p - before) / dt;
-        let last = self.last_velocity.replace(v);
-        if self.crossing.is_some() {
-            return;
-        }
-        if before.z >= rim_z && p.z < rim_z {
-            let c = before + (p - before) * ((before.z - rim_z) / (before.z - p.z));
-            self.crossing = Some([c.x, c.y]);
-            return;
-        }
-        let Some(last) = last else { return };
-        let a = (v - last) / dt;
-        if (a - self.gravity).norm() <= TOUCH_ACCEL {
-            self.free_accel = Some(a);
-            return;
-        }
-        if let Some(free) = self.free_accel
-            && last.z < 0.0
-            && (rim_z..rim_z + RIM_BAND).contains(&before.z)
-        {
-            self.crossing = free_crossing(before, &(last + free * (dt / 2.0)), &free, rim_z);
-        }
+        self.descent.note(before, p, rim_z, dt);
+        self.crossing = self.descent.crossing();
     }
 
     /// For the video: "in cup 4", "missed: 23 mm off cup 5" (from the
@@ -129,22 +96,6 @@ impl Outcome {
             None => "missed".to_owned(),
         }
     }
-}
-
-/// Where a ball at `p` moving at `v` under a constant acceleration `a`
-/// (m, m/s, m/s²) comes down through height `z`.
-fn free_crossing(p: &Vector3<f64>, v: &Vector3<f64>, a: &Vector3<f64>, z: f64) -> Option<[f64; 2]> {
-    // p.z + v.z τ + a.z τ²/2 = z, the later root (descending).
-    let (qa, qb, qc) = (a.z / 2.0, v.z, p.z - z);
-    let tau = if qa.abs() < 1e-12 {
-        -qc / qb
-    } else {
-        (-qb - (qb * qb - 4.0 * qa * qc).max(0.0).sqrt()) / (2.0 * qa)
-    };
-    (tau.is_finite() && tau >= 0.0).then(|| {
-        let c = p + v * tau + a * (tau * tau / 2.0);
-        [c.x, c.y]
-    })
 }
 
 /// The world's side of the table during a game.
@@ -233,9 +184,7 @@ impl<'w> Referee<'w> {
                 landed_cup: None,
                 crossing: None,
                 rims,
-                gravity: self.world.truth().sim.model().options().gravity.into(),
-                last_velocity: None,
-                free_accel: None,
+                descent: Descent::new(self.world.truth().sim.model().options().gravity.into()),
             });
             self.update_caption();
         }
@@ -625,98 +574,11 @@ mod tests {
                 Vector3::new(1.58, 0.0, -4.89),
                 Vector3::new(1.58, 0.09, 0.11),
             ],
-            gravity: G,
-            last_velocity: None,
-            free_accel: None,
+            descent: Descent::new(G),
         }
     }
 
     const G: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
-    const DT: f64 = 1e-3;
-
-    /// A free flight from `p` at `v`, one point a millisecond for `n` ms.
-    fn flight(p: Vector3<f64>, v: Vector3<f64>, n: usize) -> Vec<Vector3<f64>> {
-        (0..=n)
-            .map(|k| {
-                let t = k as f64 * DT;
-                p + v * t + G * (t * t / 2.0)
-            })
-            .collect()
-    }
-
-    fn follow(o: &mut Outcome, points: &[Vector3<f64>]) {
-        for w in points.windows(2) {
-            o.note_descent(&w[0], &w[1], 0.11, DT);
-        }
-    }
-
-    #[test]
-    fn the_landing_is_where_the_ball_comes_down_through_the_rims() {
-        let v = Vector3::new;
-        // Down through the rims' height between two steps: interpolated.
-        let mut o = outcome(None, None);
-        follow(
-            &mut o,
-            &[v(1.40, 0.0, 0.30), v(1.45, 0.0, 0.15), v(1.50, 0.0, 0.07)],
-        );
-        assert_eq!(o.crossing, Some([1.475, 0.0]));
-        // Rising after the release is no landing.
-        let mut o = outcome(None, None);
-        follow(
-            &mut o,
-            &[v(0.3, 0.0, 0.12), v(0.35, 0.0, 0.15), v(0.4, 0.0, 0.16)],
-        );
-        assert_eq!(o.crossing, None);
-    }
-
-    #[test]
-    fn a_ball_that_touches_a_rim_above_the_rims_height_lands_where_its_free_flight_would_have() {
-        // Coming down at 45°, it touches a rim's top with its centre 2.5 cm
-        // above the rims' height, and is deflected up and on.
-        let (p0, v0) = (Vector3::new(1.0, 0.02, 0.6), Vector3::new(3.0, 0.1, 0.0));
-        let free = flight(p0, v0, 400);
-        let touch = free.iter().position(|p| p.z < 0.135).unwrap();
-        let mut path = free[..touch].to_vec();
-        let last = path[touch - 1];
-        path.extend([
-            last + Vector3::new(0.003, 0.0, 0.002),
-            last + Vector3::new(0.006, 0.0, 0.004),
-        ]);
-        let mut o = outcome(None, None);
-        follow(&mut o, &path);
-        // The undeflected flight's own crossing, from the parabola.
-        let t = ((p0.z - 0.11) * 2.0 / 9.81).sqrt();
-        let [x, y] = o.crossing.expect("a landing");
-        assert!((x - (p0.x + v0.x * t)).abs() < 1e-6, "x {x}");
-        assert!((y - (p0.y + v0.y * t)).abs() < 1e-6, "y {y}");
-        // Where the deflected ball later comes down is not it.
-        let mut o = outcome(None, None);
-        follow(&mut o, &path[..touch]);
-        assert_eq!(o.crossing, None);
-    }
-
-    #[test]
-    fn the_fingers_push_at_the_release_is_no_touch() {
-        // Pushed for 10 ms while rising, then free down through the rims.
-        let mut path = vec![Vector3::new(0.0, 0.0, 0.5)];
-        let mut v = Vector3::new(3.0, 0.0, 1.0);
-        for k in 0..10 {
-            v += Vector3::new(0.1, 0.0, -0.1) * (10 - k) as f64 / 10.0;
-            path.push(path.last().unwrap() + v * DT);
-        }
-        let from = *path.last().unwrap();
-        path.extend(flight(from, v, 600).into_iter().skip(1));
-        let mut o = outcome(None, None);
-        follow(&mut o, &path);
-        let c = path.windows(2).find(|w| w[0].z >= 0.11 && w[1].z < 0.11).unwrap();
-        let [x, _] = o.crossing.expect("a landing");
-        assert!(
-            x >= c[0].x && x <= c[1].x,
-            "{x} not between {} and {}",
-            c[0].x,
-            c[1].x
-        );
-    }
 
     #[test]
     fn a_result_names_the_cup_or_how_far_off_the_nearest_standing_cup_it_came_down() {

@@ -9,6 +9,7 @@ pub mod game_sweep;
 pub mod images;
 pub mod info;
 pub mod jsonl;
+pub mod landing;
 pub mod overlay;
 pub mod pick;
 pub mod play;

@@ -6,6 +6,7 @@ use crate::brain::throw::Planner;
 use crate::brain::timeline::{Cycle, Phase};
 use crate::brain::{Brain, BrainLog, Goal};
 use crate::error::{Error, Result};
+use crate::harness::landing::Descent;
 use crate::harness::video::Recorder;
 use crate::harness::watch::Watched;
 use crate::io::{Body, Command};
@@ -249,19 +250,21 @@ struct Score {
     miss: f64,
 }
 
-/// Where the ball came to rest, and its miss at the target's rim height
-/// (first descent through it; the rest position if it never crossed).
+/// Where the ball came to rest, and its miss at the target's rim height:
+/// where its free flight came down through it, as a game's referee has it
+/// ([`Descent`]: a rim touched on the way down does not move the landing);
+/// the rest position if it never came down through it.
 fn score(world: &World, target: usize, flight: &[TrajectoryRow]) -> Score {
     let scene = world.truth();
     let rim = scene.sim.site_pose(scene.ids.cups[target].rim).translation.vector;
-    let crossing = flight.windows(2).find_map(|w| {
-        let (a, b) = (Vector3::from(w[0].pos), Vector3::from(w[1].pos));
-        (a.z >= rim.z && b.z < rim.z).then(|| a + (b - a) * ((a.z - rim.z) / (a.z - b.z)))
-    });
+    let mut descent = Descent::new(scene.sim.model().options().gravity.into());
+    for w in flight.windows(2) {
+        descent.note(&w[0].pos.into(), &w[1].pos.into(), rim.z, w[1].t - w[0].t);
+    }
     let rest = flight.last().map(|r| Vector3::from(r.pos));
     let landed = rest.and_then(|p| scoring::cup_containing(scene, &p));
-    let miss = match (crossing, rest) {
-        (Some(c), _) => (c - rim).xy().norm(),
+    let miss = match (descent.crossing(), rest) {
+        (Some([x, y]), _) => (x - rim.x).hypot(y - rim.y),
         (None, Some(p)) => (p - rim).xy().norm(),
         (None, None) => f64::INFINITY,
     };
