@@ -131,8 +131,9 @@ pub fn snapshot(runner: &mut Runner, size: (u32, u32)) -> Result<Snapshot> {
 }
 
 /// From an image taken with the arm out of view: plans, reaches the
-/// nearest ball (from where the arm stands, or by the parking pose) and closes the fingers around it. Returns the plan and the
-/// other balls seen.
+/// nearest ball (from where the arm stands, or by the parking pose) and
+/// closes the fingers around it. Returns the plan and the other balls
+/// seen.
 pub fn reach_and_close(
     runner: &mut Runner,
     frame: &CameraFrame,
