@@ -34,19 +34,11 @@ pub const PARK_POSE: Joints = [
     std::f64::consts::FRAC_PI_2,
 ];
 
-/// Where the arm is left standing when a program starts: upright, the
-/// shoulder lifted a quarter turn and wrist 1 back a quarter turn, as the
-/// operator's manual has it (the world starts its episodes there). It is
-/// out of the overhead camera's view of the balls, as the parking pose is
-/// (`tests/vision.rs` checks both).
-pub const READY_POSE: Joints = [
-    0.0,
-    -std::f64::consts::FRAC_PI_2,
-    0.0,
-    -std::f64::consts::FRAC_PI_2,
-    0.0,
-    0.0,
-];
+/// Where the arm is left standing when a program starts
+/// ([`crate::plant::READY_POSE`], the operator's manual; the world starts
+/// its episodes there). It is out of the overhead camera's view of the
+/// balls, as the parking pose is (`tests/vision.rs` checks both).
+pub const READY_POSE: Joints = crate::plant::READY_POSE;
 
 /// Whether the arm at `q` (as the encoders read it) stands where it is
 /// known to hide no ball from the camera: within 0.01 rad of the parking or

@@ -9,7 +9,7 @@ use crate::brain::limits::Limits;
 use crate::brain::perception::{self, CameraFrame, Snapshot};
 use crate::brain::runner::{FINGERS_OPEN, Runner};
 use crate::brain::timeline::Phase;
-use crate::brain::vision::{DetectorConfig, PinholeCamera};
+use crate::brain::vision::DetectorConfig;
 use crate::error::{Error, Result};
 use crate::plant::gripper::{finger_angle_with_gap, finger_contact_angle};
 use nalgebra::Vector3;
@@ -113,11 +113,6 @@ fn pick_at(target: Vector3<f64>, cfg: &PickConfig) -> Result<PickPlan> {
         grasp: kinematics::topdown_ik(&target)?,
         lift: kinematics::topdown_ik(&up(cfg.lift_height))?,
     })
-}
-
-/// An overhead image with the camera as the brain knows it.
-pub fn look(runner: &mut Runner, camera: &PinholeCamera) -> Result<CameraFrame> {
-    Ok(snapshot(runner, (camera.width, camera.height))?.through(camera))
 }
 
 /// An overhead image of `size`, before the brain knows its camera.

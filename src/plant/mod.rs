@@ -58,6 +58,20 @@ pub const SEED_RACK_CUPS: usize = 6;
 /// Number of balls.
 pub const NUM_BALLS: usize = 2;
 
+/// Where the arm is left standing when a program starts: upright, the
+/// shoulder lifted a quarter turn and wrist 1 back a quarter turn, as the
+/// operator's manual has it. The world starts its episodes there
+/// (`world::placement::HOME_POSE`) and the brain is told it
+/// (`brain::knowledge::READY_POSE`), so both name this one pose.
+pub const READY_POSE: [f64; 6] = [
+    0.0,
+    -std::f64::consts::FRAC_PI_2,
+    0.0,
+    -std::f64::consts::FRAC_PI_2,
+    0.0,
+    0.0,
+];
+
 /// Checks a cup index (0 = apex, up to `count - 1`) against a rack of
 /// `count` cups: the one check for targets, from the command line to the
 /// throw planners.

@@ -90,14 +90,7 @@ pub fn on_table(cfg: &PlacementConfig, scene: &Scene) -> PlacementConfig {
 
 /// Arm pose at the start of an episode: upright, out of the overhead
 /// camera's view of the placement region.
-pub const HOME_POSE: [f64; 6] = [
-    0.0,
-    -std::f64::consts::FRAC_PI_2,
-    0.0,
-    -std::f64::consts::FRAC_PI_2,
-    0.0,
-    0.0,
-];
+pub const HOME_POSE: [f64; 6] = crate::plant::READY_POSE;
 
 /// World set-up for an episode: reset, arm at home, balls placed for `seed`.
 pub fn set_up(scene: &mut Scene, seed: u64, cfg: &PlacementConfig) -> Result<[Vector3<f64>; NUM_BALLS]> {
