@@ -40,3 +40,119 @@ fn every_layout_loads_with_its_cups_where_the_rules_put_them() {
         }
     }
 }
+
+/// Every geom pair of two bodies collides by its masks or not.
+fn bodies_can_touch(m: &beerpong::mujoco::Model, a: &str, b: &str) -> bool {
+    let (a, b) = (m.body(a).unwrap(), m.body(b).unwrap());
+    let geoms = |body| m.geoms().filter(move |g| m.geom_body(*g) == body);
+    geoms(a).any(|ga| {
+        let (ta, aa) = m.geom_collision(ga);
+        geoms(b).any(|gb| {
+            let (tb, ab) = m.geom_collision(gb);
+            (ta & ab) != 0 || (tb & aa) != 0
+        })
+    })
+}
+
+#[test]
+fn the_excluded_body_pairs_are_pairs_whose_masks_never_let_them_touch() {
+    // The root files exclude these pairs so that MuJoCo does not test
+    // them; if a mask changed so that one of them could touch, the
+    // exclusion would drop real contacts.
+    for ball in [BallKind::Seed, BallKind::Pingpong] {
+        for table in [Table::Seed, Table::Regulation] {
+            for rack in [Rack::Six, Rack::Ten] {
+                let layout = Layout::new(table, rack);
+                let m = beerpong::plant::world_model(ball, layout).unwrap();
+                let cups: Vec<String> = (0..layout.cup_count()).map(equipment::cup_body).collect();
+                for body in equipment::ROBOT_BODIES {
+                    assert!(!bodies_can_touch(&m, "world", body), "{body}");
+                }
+                for (k, cup) in cups.iter().enumerate() {
+                    assert!(!bodies_can_touch(&m, "world", cup), "{cup}");
+                    for other in &cups[k + 1..] {
+                        assert!(!bodies_can_touch(&m, cup, other), "{cup} {other}");
+                    }
+                    // And the balls still touch every cup.
+                    assert!(bodies_can_touch(&m, "ball0", cup), "{cup}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_robot_bodies_are_every_body_of_the_robot() {
+    let m = beerpong::plant::world_model(BallKind::Seed, Layout::default()).unwrap();
+    let base = m.body("base").unwrap();
+    let of_robot = |mut b: beerpong::mujoco::BodyId| loop {
+        if b == base {
+            return true;
+        }
+        if b.index() == 0 {
+            return false;
+        }
+        b = m.body_parent(b);
+    };
+    let robot: Vec<&str> = m
+        .bodies()
+        .filter(|b| of_robot(*b))
+        .filter_map(|b| m.name(b))
+        .collect();
+    assert_eq!(robot, equipment::ROBOT_BODIES);
+}
+
+#[test]
+fn a_ball_bouncing_through_the_rack_moves_as_it_would_without_the_exclusions() {
+    // The regulation ten: rims touching, so the cups' bounds overlap. The
+    // same scene tree with the root's <contact> section removed is the
+    // reference; every step must agree bit for bit.
+    let layout = Layout::new(Table::Regulation, Rack::Ten);
+    let source = beerpong::plant::mjcf::MjcfSource::current();
+    let side = equipment::Side::World;
+    let (mut vfs, root) = equipment::scene_tree(&source, BallKind::Pingpong, layout, side).unwrap();
+    let text = equipment::root_xml(BallKind::Pingpong, layout, side);
+    let (a, b) = (
+        text.find("  <!-- Body pairs").unwrap(),
+        text.find("</contact>\n").unwrap(),
+    );
+    let plain = format!("{}{}", &text[..a], &text[b + "</contact>\n".len()..]);
+    assert!(!plain.contains("exclude"));
+    vfs.add("plain.xml", plain.as_bytes()).unwrap();
+    let models = [
+        source.load(&vfs, &root).unwrap(),
+        source.load(&vfs, "plain.xml").unwrap(),
+    ];
+    let mut scenes: Vec<Scene> = models
+        .into_iter()
+        .map(|m| Scene::from_model(m, BallKind::Pingpong).unwrap())
+        .collect();
+    let rim = layout.spots()[4];
+    let mut most = 0;
+    for s in &mut scenes {
+        // Falling onto the rim between two cups, across the rack.
+        s.place_ball(0, nalgebra::Vector3::new(rim[0] - 0.3, rim[1] + 0.02, 0.35))
+            .unwrap();
+        s.set_ball_velocity(0, nalgebra::Vector3::new(1.5, 0.0, 0.0));
+    }
+    for _ in 0..1500 {
+        for s in &mut scenes {
+            s.sim.step().unwrap();
+        }
+        assert_eq!(scenes[0].sim.qpos(), scenes[1].sim.qpos());
+        assert_eq!(scenes[0].sim.ncon(), scenes[1].sim.ncon());
+        let cups = scenes[0]
+            .sim
+            .contact_geoms()
+            .iter()
+            .filter(|(a, b)| {
+                let m = scenes[0].sim.model();
+                [a, b]
+                    .iter()
+                    .any(|g| m.name(**g).is_some_and(|n| n.starts_with("cup")))
+            })
+            .count();
+        most = most.max(cups);
+    }
+    assert!(most > 0, "the ball never touched a cup: the test shows nothing");
+}
