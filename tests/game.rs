@@ -59,6 +59,20 @@ fn a_nominal_game_is_cleared_and_the_robot_sees_where_each_ball_went() {
         let late = t.observed_fit.unwrap().let_go_late_s.unwrap();
         assert!(late.abs() < 0.0015, "read {late} s late");
     }
+    // Each ball comes down past its rim's centre, in the middle of the
+    // crossings that touch neither rim (`brain::capture`): for the seed ball
+    // coming down at 40-60 degrees, 2.1-7.0 mm along the throw.
+    let along: Vec<f64> = r
+        .throw_log
+        .iter()
+        .map(|t| {
+            let (truth, rim) = (t.landing.unwrap(), t.target_rim.unwrap());
+            let d = rim[0].hypot(rim[1]);
+            ((truth[0] - rim[0]) * rim[0] + (truth[1] - rim[1]) * rim[1]) / d
+        })
+        .collect();
+    let mean = along.iter().sum::<f64>() / along.len() as f64;
+    assert!((0.002..0.007).contains(&mean), "{along:?}");
     // Every cup hit once: no throw went at a cup already taken.
     let mut targets: Vec<usize> = r
         .throw_log

@@ -16,7 +16,8 @@ pub struct ThrowRecord {
     pub target: usize,
     /// The rim centre it believed the cup had.
     pub rim: [f64; 3],
-    /// The point it aimed the throw at (the rim moved by what it learned).
+    /// The point it aimed the throw at: the rim moved by what it learned,
+    /// and past its centre into the clean window (`brain::capture`).
     pub aimed: [f64; 3],
     /// Where its camera saw the ball pass the rim's height, if it did.
     pub observed: Option<[f64; 2]>,

@@ -6,6 +6,7 @@
 pub mod ballistics;
 pub mod calibration;
 pub mod call;
+pub mod capture;
 pub mod clearance;
 pub mod control;
 pub mod game;
@@ -407,7 +408,9 @@ impl<T: ThrowPlanner> Player<T> {
                 log::info!("no cup left within reach");
                 break;
             };
-            let (rim, aimed, swing) = (cups[target], belief.cups[target], plan.kind);
+            // Where it aimed: past the rim (its residual's correction and the
+            // cup's clean window, `capture`), which is what it learns against.
+            let (rim, aimed, swing) = (cups[target], plan.aim_point, plan.kind);
             self.execute(runner, plan, &belief, log)?;
             let t = log.release_time.unwrap_or(f64::NAN);
             let planned = log.throw.as_ref().map(|p| planned_start(p, &belief));

@@ -17,6 +17,7 @@
 //! when its fingers have opened (the brain cannot release a ball directly).
 
 use crate::brain::ballistics::{BallState, FlightModel};
+use crate::brain::capture;
 use crate::brain::kinematics::{self, Joints};
 use crate::brain::knowledge;
 use crate::brain::let_go::{self, Probe};
@@ -141,6 +142,10 @@ pub struct ThrowConfig {
     /// How long after the release instant the hand is to let go (s), once
     /// its lateness is believed ([`let_go::MARGIN`]).
     pub let_go_margin: f64,
+    /// Whether the ball is to come down past the rim's centre, in the
+    /// middle of the crossings that touch neither rim ([`capture`]), rather
+    /// than on the centre.
+    pub past_centre: bool,
 }
 
 impl Default for ThrowConfig {
@@ -158,6 +163,7 @@ impl Default for ThrowConfig {
             arm_swing: true,
             long_release: Some(LONG_RELEASE),
             let_go_margin: let_go::MARGIN,
+            past_centre: true,
         }
     }
 }
@@ -367,7 +373,10 @@ pub struct ThrowPlan {
     /// Nominal release state of the ball (from kinematics and the belief).
     pub release_pos: Vector3<f64>,
     pub release_vel: Vector3<f64>,
-    /// Predicted miss at rim height in the final rollout (m).
+    /// Where the ball is to pass the rim's height: the believed rim centre,
+    /// or past it ([`ThrowConfig::past_centre`]).
+    pub aim_point: Vector3<f64>,
+    /// Predicted miss of the aim point at rim height in the final rollout (m).
     pub predicted_miss: f64,
     pub rollouts: usize,
     /// The chosen rollout's flight, to the rims' height (`None` for a
@@ -659,6 +668,8 @@ pub fn plan_throw_seed(
         aim_offset: 0.0,
         release_pos: n.pos,
         release_vel: n.vel,
+        // The seed's method aims at the centre.
+        aim_point: rim,
         predicted_miss: f64::NAN,
         rollouts: 0,
         imagined: None,
@@ -708,7 +719,7 @@ fn plan_with(
     cfg: &ThrowConfig,
     shape: &SwingShape,
 ) -> Result<ThrowPlan> {
-    let aiming = Aiming {
+    let mut aiming = Aiming {
         cup,
         rim: belief.cups[cup],
         shape,
@@ -718,7 +729,12 @@ fn plan_with(
         belief,
         flight: knowledge::flight_model(imagination.twin().scene().ball_kind),
     };
-    let scale = aiming.scale_in_flight_model()?;
+    let mut scale = aiming.scale_in_flight_model()?;
+    if cfg.past_centre {
+        let past = aiming.past_centre(scale)?;
+        aiming.rim += aiming.axes().0 * past;
+        scale = aiming.scale_in_flight_model()?;
+    }
     let first = aiming.swing_for(scale, 0.0)?;
     let refined = aiming.refine(imagination, runner, first, scale)?;
     let s = nominal_release(&refined.swing, belief);
@@ -730,6 +746,7 @@ fn plan_with(
         aim_offset: refined.aim_offset,
         release_pos: s.pos,
         release_vel: s.vel,
+        aim_point: aiming.rim,
         predicted_miss: refined.miss,
         rollouts: refined.rollouts,
         imagined: refined.imagined,
@@ -838,6 +855,17 @@ impl Aiming<'_> {
         self.flight
             .cross_descending(&s, self.rim.z, self.dt, 3.0)
             .map(|(c, _)| (c.pos - self.rim).dot(&dir))
+    }
+
+    /// How far past the rim's centre the flight model's swing at `scale`
+    /// should come down ([`capture::past_centre`], from its descent there).
+    fn past_centre(&self, scale: f64) -> Result<f64> {
+        let s = nominal_release(&self.swing_for(scale, 0.0)?, self.belief);
+        let Some((c, _)) = self.flight.cross_descending(&s, self.rim.z, self.dt, 3.0) else {
+            return Ok(0.0);
+        };
+        let descent = (-c.vel.z).atan2(c.vel.xy().norm());
+        Ok(capture::past_centre(self.flight.radius, descent))
     }
 
     /// Stage 1: the scale whose swing the flight model lands on the rim,
@@ -1261,6 +1289,7 @@ mod tests {
                 aim_offset: 0.0,
                 release_pos: Vector3::zeros(),
                 release_vel: Vector3::zeros(),
+                aim_point: belief.cups[4],
                 predicted_miss: 0.0,
                 rollouts: 1,
                 imagined,
