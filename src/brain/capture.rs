@@ -19,8 +19,8 @@
 //! the cup: 4.6 mm for the seed ball coming down at 47°, 3.5 mm for the
 //! ping-pong ball at 48°. Measured before this aim (the regulation row of
 //! 174 games, "A whole game" in the README): of the throws from the fourth
-//! on, those that missed came down 1.5–3.6 cm short of the centre, while
-//! those up to 4 cm long went in.
+//! on, 60 of the 63 that missed came down 1.3–3.6 cm short of the centre,
+//! while those up to 4 cm long went in.
 
 use crate::layout::CupSpec;
 
