@@ -25,20 +25,28 @@ fn the_equipment_files_are_what_the_generator_writes() {
 
 #[test]
 fn every_layout_loads_with_its_cups_where_the_rules_put_them() {
+    for (ball, layout) in every_layout() {
+        let scene = Scene::load_layout(ball, layout).unwrap();
+        assert_eq!(scene.ids.cups.len(), layout.cup_count());
+        for (cup, [x, y]) in scene.ids.cups.iter().zip(layout.spots()) {
+            let rim = scene.sim.site_pose(cup.rim).translation.vector;
+            assert!((rim.x - x).abs() < 1e-9 && (rim.y - y).abs() < 1e-9);
+            assert!((rim.z - layout.table.cup().height).abs() < 1e-9);
+        }
+    }
+}
+
+/// Every ball on every table with either stock rack.
+fn every_layout() -> Vec<(BallKind, Layout)> {
+    let mut all = Vec::new();
     for ball in [BallKind::Seed, BallKind::Pingpong] {
         for table in [Table::Seed, Table::Regulation] {
             for rack in [Rack::Six, Rack::Ten] {
-                let layout = Layout::new(table, rack);
-                let scene = Scene::load_layout(ball, layout).unwrap();
-                assert_eq!(scene.ids.cups.len(), layout.cup_count());
-                for (cup, [x, y]) in scene.ids.cups.iter().zip(layout.spots()) {
-                    let rim = scene.sim.site_pose(cup.rim).translation.vector;
-                    assert!((rim.x - x).abs() < 1e-9 && (rim.y - y).abs() < 1e-9);
-                    assert!((rim.z - table.cup().height).abs() < 1e-9);
-                }
+                all.push((ball, Layout::new(table, rack)));
             }
         }
     }
+    all
 }
 
 /// Every geom pair of two bodies collides by its masks or not.
@@ -59,24 +67,19 @@ fn the_excluded_body_pairs_are_pairs_whose_masks_never_let_them_touch() {
     // The root files exclude these pairs so that MuJoCo does not test
     // them; if a mask changed so that one of them could touch, the
     // exclusion would drop real contacts.
-    for ball in [BallKind::Seed, BallKind::Pingpong] {
-        for table in [Table::Seed, Table::Regulation] {
-            for rack in [Rack::Six, Rack::Ten] {
-                let layout = Layout::new(table, rack);
-                let m = beerpong::plant::world_model(ball, layout).unwrap();
-                let cups: Vec<String> = (0..layout.cup_count()).map(equipment::cup_body).collect();
-                for body in equipment::ROBOT_BODIES {
-                    assert!(!bodies_can_touch(&m, "world", body), "{body}");
-                }
-                for (k, cup) in cups.iter().enumerate() {
-                    assert!(!bodies_can_touch(&m, "world", cup), "{cup}");
-                    for other in &cups[k + 1..] {
-                        assert!(!bodies_can_touch(&m, cup, other), "{cup} {other}");
-                    }
-                    // And the balls still touch every cup.
-                    assert!(bodies_can_touch(&m, "ball0", cup), "{cup}");
-                }
+    for (ball, layout) in every_layout() {
+        let m = beerpong::plant::world_model(ball, layout).unwrap();
+        let cups: Vec<String> = (0..layout.cup_count()).map(equipment::cup_body).collect();
+        for body in equipment::ROBOT_BODIES {
+            assert!(!bodies_can_touch(&m, "world", body), "{body}");
+        }
+        for (k, cup) in cups.iter().enumerate() {
+            assert!(!bodies_can_touch(&m, "world", cup), "{cup}");
+            for other in &cups[k + 1..] {
+                assert!(!bodies_can_touch(&m, cup, other), "{cup} {other}");
             }
+            // And the balls still touch every cup.
+            assert!(bodies_can_touch(&m, "ball0", cup), "{cup}");
         }
     }
 }

@@ -384,7 +384,8 @@ fn ball_name(ball: BallKind) -> &'static str {
 /// The root file: the includes of a scene.
 pub fn root_xml(ball: BallKind, layout: Layout, side: Side) -> String {
     let b = ball_name(ball);
-    let (head, model, rack) = match side {
+    // The world's scene includes the rack's cups (and excludes their pairs).
+    let (head, model, rack, cups) = match side {
         Side::World => (
             format!(
                 "<!-- The beer-pong scene with the {b} ball, the {} table and the {} rack.\n     \
@@ -394,6 +395,7 @@ pub fn root_xml(ball: BallKind, layout: Layout, side: Side) -> String {
             ),
             format!("beerpong_{b}"),
             format!("    <include file=\"{}\"/>\n", cups_file(layout)),
+            layout.spots().len(),
         ),
         Side::Brain => (
             format!(
@@ -405,11 +407,8 @@ pub fn root_xml(ball: BallKind, layout: Layout, side: Side) -> String {
             ),
             format!("brain_{b}"),
             String::new(),
+            0,
         ),
-    };
-    let cups = match side {
-        Side::World => layout.spots().len(),
-        Side::Brain => 0,
     };
     let excludes = contact_excludes(cups);
     format!(
