@@ -451,7 +451,7 @@ impl<T: ThrowPlanner> Player<T> {
     /// margin's lost speed is out of reach.
     fn plan_aimed(
         &mut self,
-        runner: &Runner,
+        runner: &mut Runner,
         target: usize,
         rim: &Vector3<f64>,
         belief: &mut Belief,
@@ -480,14 +480,26 @@ impl<T: ThrowPlanner> Player<T> {
     /// [`Self::plan_aimed`] under `cfg`, before the let-go probes.
     fn plan_aimed_with(
         &mut self,
-        runner: &Runner,
+        runner: &mut Runner,
         target: usize,
         rim: &Vector3<f64>,
         belief: &mut Belief,
         residuals: &game::Residuals,
         cfg: &ThrowConfig,
     ) -> Result<ThrowPlan> {
-        belief.cups[target] = residuals.of(SwingKind::Arm).aim_for(rim);
+        let arm_aim = residuals.of(SwingKind::Arm).aim_for(rim);
+        belief.cups[target] = arm_aim;
+        // Where the flight model says only the long swing reaches, that
+        // swing is aimed with its own residual from the start (the arm
+        // winds up once, for it).
+        if let Some((_, kind)) = self.planner.wind_up(runner, target, belief, cfg) {
+            let aim = residuals.of(kind).aim_for(rim);
+            if aim != arm_aim {
+                belief.cups[target] = aim;
+                return self.plan_long_only(runner, target, belief, cfg);
+            }
+        }
+        self.wind_up_for(runner, target, belief, cfg)?;
         let plan = self.planner.plan(runner, target, belief, cfg)?;
         let aim = residuals.of(plan.kind).aim_for(rim);
         if aim == belief.cups[target] {
@@ -497,10 +509,22 @@ impl<T: ThrowPlanner> Player<T> {
         // reach where the long one's residual aims, short of its own aim,
         // and thrown there it misses by its own error, every throw.
         belief.cups[target] = aim;
+        self.plan_long_only(runner, target, belief, cfg)
+    }
+
+    /// A plan with the long swing alone, wound up for it first.
+    fn plan_long_only(
+        &mut self,
+        runner: &mut Runner,
+        target: usize,
+        belief: &mut Belief,
+        cfg: &ThrowConfig,
+    ) -> Result<ThrowPlan> {
         let long_only = ThrowConfig {
             arm_swing: false,
             ..cfg.clone()
         };
+        self.wind_up_for(runner, target, belief, &long_only)?;
         self.planner.plan(runner, target, belief, &long_only)
     }
 
@@ -562,8 +586,28 @@ impl<T: ThrowPlanner> Player<T> {
         belief: &Belief,
         log: &mut BrainLog,
     ) -> Result<()> {
-        let plan = self.planner.plan(runner, cup, belief, &self.throw)?;
-        self.execute(runner, plan, belief, log)
+        let mut belief = belief.clone();
+        let cfg = self.throw.clone();
+        self.wind_up_for(runner, cup, &mut belief, &cfg)?;
+        let plan = self.planner.plan(runner, cup, &belief, &cfg)?;
+        self.execute(runner, plan, &belief, log)
+    }
+
+    /// Winds the arm up where the planner's swings at `cup` will start
+    /// (lifting the ball on the way, if the pick left that to the throw),
+    /// so that it plans from the wound-up arm as sensed; nothing for a
+    /// planner that plans first.
+    fn wind_up_for(
+        &self,
+        runner: &mut Runner,
+        cup: usize,
+        belief: &mut Belief,
+        cfg: &ThrowConfig,
+    ) -> Result<()> {
+        match self.planner.wind_up(runner, cup, belief, cfg) {
+            Some((Some(pose), _)) => crate::brain::throw::wind_up(runner, pose, belief.lift.take()),
+            _ => Ok(()),
+        }
     }
 
     /// Swings and releases as `plan` says; logs the plan, its flight and

@@ -4,7 +4,10 @@
 //! four fifths of a rollout's steps and the same for every swing a plan
 //! compares from one wind-up (and for its let-go probes), so it is imagined
 //! once per start and wind-up pose and kept as a snapshot: the next rollout
-//! from there restores it and goes on bit for bit as a replay would.
+//! from there restores it and goes on bit for bit as a replay would. Where
+//! the arm already waits at the wind-up as the plan is made (the usual
+//! case, [`crate::brain::throw::wind_up_pose`]), nothing of it is imagined:
+//! the rollouts start from the wound-up arm as sensed.
 
 use crate::brain::control::JointController;
 use crate::brain::kinematics::Joints;
@@ -106,7 +109,7 @@ impl Imagination {
         r.latency_ticks = belief.latency_ticks;
         r.hold = key.hold;
         r.fingers = key.fingers;
-        wind_up(&mut r, swing, key.lift)?;
+        wind_up(&mut r, swing.wind_up, key.lift)?;
         let memory = r.memory();
         // One snapshot per plan: a new anchor's wind-up is copied into it.
         let snapshot = match self.wind_up.take() {

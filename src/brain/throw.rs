@@ -77,6 +77,43 @@ pub enum SwingKind {
     Full,
 }
 
+/// The aim offset (rad) each swing kind's last plan settled on: where the
+/// next plan of that kind starts its Newton steps. The long swing's
+/// flight-model aim is 5–6 cm a metre aside (its ball rides the hand about
+/// 50 ms past the release instant while the arm brakes, which the flight
+/// model does not see); the arm's is within a millimetre.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct AimPriors {
+    pub arm: Option<f64>,
+    pub full: Option<f64>,
+}
+
+impl AimPriors {
+    pub fn of(&self, kind: SwingKind) -> Option<f64> {
+        match kind {
+            SwingKind::Arm => self.arm,
+            SwingKind::Full => self.full,
+        }
+    }
+
+    pub fn learn(&mut self, kind: SwingKind, aim_offset: f64) {
+        match kind {
+            SwingKind::Arm => self.arm = Some(aim_offset),
+            SwingKind::Full => self.full = Some(aim_offset),
+        }
+    }
+
+    /// The aim a plan of `kind` starts from, if it is known well enough
+    /// to wind up for before planning (the plan's swings then keep that
+    /// wind-up): the arm's swing always, the long one after a plan.
+    fn known_for_wind_up(&self, kind: SwingKind) -> Option<f64> {
+        match kind {
+            SwingKind::Arm => Some(self.arm.unwrap_or(0.0)),
+            SwingKind::Full => self.full,
+        }
+    }
+}
+
 impl SwingShape {
     /// Shoulder, elbow and wrist 1 at `speed_fraction` of their limits to
     /// `release_shape`; the other joints hold.
@@ -518,24 +555,58 @@ pub fn execute_swing(
     lift: Option<Joints>,
     finger_lead: f64,
 ) -> Result<f64> {
-    wind_up(runner, swing, lift)?;
+    wind_up(runner, swing.wind_up, lift)?;
     swing_through(runner, swing, finger_lead)
 }
 
-/// The move to the swing's wind-up, lifting the ball off the table first
-/// if `lift` says where to, and the hold there.
-pub(crate) fn wind_up(runner: &mut Runner, swing: &Swing, lift: Option<Joints>) -> Result<()> {
+/// The move to the wind-up `pose`, lifting the ball off the table first
+/// if `lift` says where to, and the hold there. An arm already held at
+/// `pose` with nothing to lift is wound up: it waited there before the
+/// plan ([`wind_up_pose`]), and it swings at once.
+pub(crate) fn wind_up(runner: &mut Runner, pose: Joints, lift: Option<Joints>) -> Result<()> {
     match lift {
+        None if runner.hold == pose => return Ok(()),
         Some(lift) => {
             runner.enter(Phase::Lift);
-            runner.move_through(lift, swing.wind_up, (WIND_UP_SPEED, WIND_UP_SPEED), Phase::WindUp)?;
+            runner.move_through(lift, pose, (WIND_UP_SPEED, WIND_UP_SPEED), Phase::WindUp)?;
         }
         None => {
             runner.enter(Phase::WindUp);
-            runner.move_to(swing.wind_up, WIND_UP_SPEED)?;
+            runner.move_to(pose, WIND_UP_SPEED)?;
         }
     }
     runner.wait(WIND_UP_HOLD)
+}
+
+/// Where the arm is to wait while the throw at `cup` is planned: the
+/// wind-up of the first swing shape (in [`plan_throw`]'s order) whose
+/// flight-model swing reaches the cup, with its kind; `None` if none does.
+/// Every rollout of that shape's plan starts from this wind-up, so
+/// planning once the arm is there imagines no move to it: the rollouts
+/// start from the wound-up arm as sensed, not from an imagined wind-up
+/// under nominal servos (a fifth of a plan's imagined steps, and the one
+/// part of each rollout the robot can simply measure instead).
+/// The pose is `None` where that shape's aim is not known well enough
+/// ([`AimPriors`]): the plan is then made first, and the arm winds up for
+/// the swing it chose.
+pub fn wind_up_pose(
+    runner: &Runner,
+    ball: BallKind,
+    cup: usize,
+    belief: &Belief,
+    cfg: &ThrowConfig,
+    priors: &AimPriors,
+) -> Option<(Option<Joints>, SwingKind)> {
+    check_cup(cup, belief.cups.len()).ok()?;
+    SwingShape::all(cfg, &runner.limits).iter().find_map(|shape| {
+        let mut aiming = Aiming::new(runner, ball, cup, belief, cfg, shape);
+        let scale = aiming.stage_one().ok()?;
+        let pose = match priors.known_for_wind_up(shape.kind) {
+            Some(aim) => Some(aiming.swing_for(scale, aim).ok()?.wind_up),
+            None => None,
+        };
+        Some((pose, shape.kind))
+    })
 }
 
 /// The swing from its wind-up: accelerate, release, decelerate; returns
@@ -690,11 +761,13 @@ pub fn plan_throw(
     cup: usize,
     belief: &Belief,
     cfg: &ThrowConfig,
+    priors: &AimPriors,
 ) -> Result<ThrowPlan> {
     check_cup(cup, belief.cups.len())?;
     let (mut out_of_reach, mut beside_cliff) = (None, None);
     for shape in SwingShape::all(cfg, &runner.limits) {
-        match plan_with(runner, imagination, cup, belief, cfg, &shape) {
+        let aim = priors.of(shape.kind).unwrap_or(0.0);
+        match plan_with(runner, imagination, cup, belief, cfg, &shape, aim) {
             Err(e @ Error::OutOfReach { .. }) => out_of_reach = Some(e),
             Ok(plan) if plan.beside_cliff => {
                 log::debug!(
@@ -710,7 +783,8 @@ pub fn plan_throw(
     beside_cliff.ok_or(out_of_reach.unwrap_or(Error::NoThrow { cup }))
 }
 
-/// [`plan_throw`] with one swing shape.
+/// [`plan_throw`] with one swing shape, its Newton steps starting from
+/// the aim offset `aim` (rad).
 fn plan_with(
     runner: &Runner,
     imagination: &mut Imagination,
@@ -718,25 +792,13 @@ fn plan_with(
     belief: &Belief,
     cfg: &ThrowConfig,
     shape: &SwingShape,
+    aim: f64,
 ) -> Result<ThrowPlan> {
-    let mut aiming = Aiming {
-        cup,
-        rim: belief.cups[cup],
-        shape,
-        cfg,
-        limits: runner.limits,
-        dt: runner.period(),
-        belief,
-        flight: knowledge::flight_model(imagination.twin().scene().ball_kind),
-    };
-    let mut scale = aiming.scale_in_flight_model()?;
-    if cfg.past_centre {
-        let past = aiming.past_centre(scale)?;
-        aiming.rim += aiming.axes().0 * past;
-        scale = aiming.scale_in_flight_model()?;
-    }
-    let first = aiming.swing_for(scale, 0.0)?;
-    let refined = aiming.refine(imagination, runner, first, scale)?;
+    let ball = imagination.twin().scene().ball_kind;
+    let mut aiming = Aiming::new(runner, ball, cup, belief, cfg, shape);
+    let scale = aiming.stage_one()?;
+    let first = aiming.swing_for(scale, aim)?;
+    let refined = aiming.refine(imagination, runner, first, scale, aim)?;
     let s = nominal_release(&refined.swing, belief);
     Ok(ThrowPlan {
         cup,
@@ -818,7 +880,39 @@ struct Refined {
     beside_cliff: bool,
 }
 
-impl Aiming<'_> {
+impl<'a> Aiming<'a> {
+    fn new(
+        runner: &Runner,
+        ball: BallKind,
+        cup: usize,
+        belief: &'a Belief,
+        cfg: &'a ThrowConfig,
+        shape: &'a SwingShape,
+    ) -> Aiming<'a> {
+        Aiming {
+            cup,
+            rim: belief.cups[cup],
+            shape,
+            cfg,
+            limits: runner.limits,
+            dt: runner.period(),
+            belief,
+            flight: knowledge::flight_model(ball),
+        }
+    }
+
+    /// Stage 1, with the aim moved past the rim's centre where `cfg` says
+    /// so: the flight model's scale for the aim point.
+    fn stage_one(&mut self) -> Result<f64> {
+        let scale = self.scale_in_flight_model()?;
+        if !self.cfg.past_centre {
+            return Ok(scale);
+        }
+        let past = self.past_centre(scale)?;
+        self.rim += self.axes().0 * past;
+        self.scale_in_flight_model()
+    }
+
     /// The horizontal direction to the cup, and its left.
     fn axes(&self) -> (Vector3<f64>, Vector3<f64>) {
         let dir = Vector3::new(self.rim.x, self.rim.y, 0.0).normalize();
@@ -902,8 +996,9 @@ impl Aiming<'_> {
     /// reliably).
     fn slope(&self, anchor: &Anchor, scale: f64) -> Result<f64> {
         let h = 0.01;
-        let range =
-            |s: f64| -> Result<Option<f64>> { Ok(self.model_range(&self.swing_from(anchor, s, 0.0)?)) };
+        let range = |s: f64| -> Result<Option<f64>> {
+            Ok(self.model_range(&self.swing_from(anchor, s, anchor.aim)?))
+        };
         Ok(match (range(scale - h)?, range(scale)?) {
             (Some(a), Some(b)) if b > a => (b - a) / h,
             _ => 4.0,
@@ -911,7 +1006,8 @@ impl Aiming<'_> {
     }
 
     /// Stage 2: Newton steps on rollouts in the imagined world from
-    /// `first` (the flight model's swing at `scale`), keeping the best.
+    /// `first` (the flight model's swing at `scale`, turned `aim_offset`),
+    /// keeping the best.
     /// Every swing tried starts from `first`'s wind-up (a larger scale
     /// releases further along, a turn of the aim turns the base on the
     /// way), so the imagined move there is imagined once ([`Imagination`]
@@ -922,12 +1018,12 @@ impl Aiming<'_> {
         runner: &Runner,
         first: Swing,
         mut scale: f64,
+        mut aim_offset: f64,
     ) -> Result<Refined> {
         let (dir, lateral) = self.axes();
-        let mut anchor = Anchor::of(&first, 0.0);
+        let mut anchor = Anchor::of(&first, aim_offset);
         let slope = self.slope(&anchor, scale)?;
         let lead = finger_lead(self.cfg, self.belief);
-        let mut aim_offset = 0.0;
         let mut best: Option<Refined> = None;
         let mut rollouts = 0;
         // Each rollout's scale and when its ball flew free.
@@ -1058,12 +1154,26 @@ pub trait ThrowPlanner {
 
     /// The plan is made: lets go of what planning kept for it.
     fn forget(&mut self) {}
+
+    /// Which swing kind the throw at `cup` will start from and where the
+    /// arm is to wait, wound up, while it plans ([`wind_up_pose`]); no
+    /// pose: it plans first and winds up on its way to the swing.
+    fn wind_up(
+        &self,
+        _runner: &Runner,
+        _cup: usize,
+        _belief: &Belief,
+        _cfg: &ThrowConfig,
+    ) -> Option<(Option<Joints>, SwingKind)> {
+        None
+    }
 }
 
 /// The flight model refined by rollouts in the brain's imagined world.
 #[derive(Debug)]
 pub struct ModelPlanner {
     imagination: Imagination,
+    priors: AimPriors,
 }
 
 impl ModelPlanner {
@@ -1076,6 +1186,7 @@ impl ModelPlanner {
     pub fn on(ball: BallKind, table: crate::layout::Table) -> Result<ModelPlanner> {
         Ok(ModelPlanner {
             imagination: Imagination::new(Twin::for_table(ball, table)?),
+            priors: AimPriors::default(),
         })
     }
 }
@@ -1086,7 +1197,9 @@ impl ThrowPlanner for ModelPlanner {
     }
 
     fn plan(&mut self, runner: &Runner, cup: usize, belief: &Belief, cfg: &ThrowConfig) -> Result<ThrowPlan> {
-        plan_throw(runner, &mut self.imagination, cup, belief, cfg)
+        let plan = plan_throw(runner, &mut self.imagination, cup, belief, cfg, &self.priors)?;
+        self.priors.learn(plan.kind, plan.aim_offset);
+        Ok(plan)
     }
 
     fn probe_let_go(
@@ -1102,6 +1215,17 @@ impl ThrowPlanner for ModelPlanner {
 
     fn forget(&mut self) {
         self.imagination.forget_wind_up();
+    }
+
+    fn wind_up(
+        &self,
+        runner: &Runner,
+        cup: usize,
+        belief: &Belief,
+        cfg: &ThrowConfig,
+    ) -> Option<(Option<Joints>, SwingKind)> {
+        let ball = self.imagination.twin().scene().ball_kind;
+        wind_up_pose(runner, ball, cup, belief, cfg, &self.priors)
     }
 }
 
@@ -1201,6 +1325,51 @@ mod tests {
     }
 
     #[test]
+    fn a_plan_made_wound_up_keeps_the_wind_up_and_swings_at_once() -> Result<()> {
+        holding(BallKind::Seed, |_, belief, runner, imagination| {
+            let cfg = ThrowConfig::default();
+            let priors = AimPriors::default();
+            let ball = BallKind::Seed;
+            let (pose, kind) = wind_up_pose(runner, ball, 4, belief, &cfg, &priors).expect("in reach");
+            assert_eq!(kind, SwingKind::Arm);
+            let pose = pose.expect("the arm's swing winds up before it plans");
+            wind_up(runner, pose, None)?;
+            let wound_up = runner.sense().time;
+            // Held there already: no move, no second hold.
+            wind_up(runner, pose, None)?;
+            assert_eq!(runner.sense().time, wound_up);
+            let plan = plan_throw(runner, imagination, 4, belief, &cfg, &priors)?;
+            assert_eq!(
+                plan.swing.wind_up, pose,
+                "the plan's swings start where the arm waits"
+            );
+            assert!(plan.predicted_miss < cfg.tolerance, "{plan:?}");
+            let released = execute_swing(runner, &plan.swing, None, plan.finger_lead)?;
+            let swing = &plan.swing;
+            let ticks = (swing.accel_steps + swing.coast_steps) as f64;
+            assert!(
+                (released - wound_up - ticks * swing.dt).abs() < 1e-9,
+                "{released} {wound_up}"
+            );
+            // The long swing's aim is not known before a plan of its own:
+            // it plans first; after one, it winds up for the aim it found.
+            let long_only = ThrowConfig {
+                arm_swing: false,
+                ..cfg.clone()
+            };
+            let (pose, kind) = wind_up_pose(runner, ball, 4, belief, &long_only, &priors).expect("in reach");
+            assert_eq!((pose, kind), (None, SwingKind::Full));
+            let learnt = AimPriors {
+                full: Some(0.05),
+                ..priors
+            };
+            let (pose, _) = wind_up_pose(runner, ball, 4, belief, &long_only, &learnt).expect("in reach");
+            assert!(pose.is_some());
+            Ok(())
+        })
+    }
+
+    #[test]
     fn a_ping_pong_balls_imagined_flight_is_free_by_the_hand_its_drag_is_no_push() -> Result<()> {
         // Its drag (3 m/s² at 5 m/s) is no push: the flight starts
         // milliseconds after the release instant, not near the rims.
@@ -1234,13 +1403,13 @@ mod tests {
         holding(BallKind::Seed, |_, belief, runner, imagination| {
             // The front cup: the arm's swing reaches it.
             let cfg = ThrowConfig::default();
-            let arm = plan_throw(runner, imagination, 0, belief, &cfg)?;
+            let arm = plan_throw(runner, imagination, 0, belief, &cfg, &AimPriors::default())?;
             assert_eq!(arm.kind, SwingKind::Arm);
             let long_only = ThrowConfig {
                 arm_swing: false,
                 ..cfg
             };
-            let long = plan_throw(runner, imagination, 0, belief, &long_only)?;
+            let long = plan_throw(runner, imagination, 0, belief, &long_only, &AimPriors::default())?;
             assert_eq!(long.kind, SwingKind::Full);
             assert!(long.predicted_miss < long_only.tolerance, "{long:?}");
             Ok(())
