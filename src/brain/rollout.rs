@@ -12,7 +12,8 @@
 use crate::brain::control::JointController;
 use crate::brain::kinematics::Joints;
 use crate::brain::runner::{FINGERS_OPEN, Memory, Runner};
-use crate::brain::throw::{Belief, Swing, swing_through, wind_up};
+use crate::brain::throw::{Belief, Swing, accelerate, follow_through, swing_through, wind_up};
+use crate::brain::timeline::Phase;
 use crate::brain::twin::{ImaginedFlight, Twin, TwinSnapshot, TwinStart};
 use crate::error::Result;
 use crate::io::Command;
@@ -85,6 +86,53 @@ impl Imagination {
         let released = swing_through(&mut Runner::resume(twin, memory), swing, finger_lead)?;
         let crossing = twin.fly_to(rim_z, 3.0, &Command::hold(FINGERS_OPEN))?;
         Ok((crossing, twin.flight_since(released)))
+    }
+
+    /// Rollouts of `swing` as [`Self::rollout`]'s, the imagined hand
+    /// letting go each of `lates` (s) after the belief expects it to; their
+    /// flights once free. Until the earliest of them lets go they are one
+    /// swing, so that part is imagined once and kept: each goes on from
+    /// there bit for bit as its own rollout would (a tick or two to the
+    /// release instant and the brake, not the whole swing).
+    pub fn let_go_at(
+        &mut self,
+        runner: &Runner,
+        belief: &Belief,
+        swing: &Swing,
+        finger_lead: f64,
+        rim_z: f64,
+        lates: &[f64],
+    ) -> Result<Vec<Option<ImaginedFlight>>> {
+        let earliest = lates.iter().copied().fold(f64::INFINITY, f64::min);
+        let memory = self.wind_up(runner, belief, swing)?;
+        let shared = self.shared_until(swing, finger_lead, belief, earliest);
+        let mut imagined = Runner::resume(&mut self.twin, memory);
+        imagined.enter(Phase::Swing);
+        accelerate(&mut imagined, swing, finger_lead, 1..=shared)?;
+        let memory = imagined.memory();
+        let snapshot = self.twin.snapshot()?;
+        let mut flights = Vec::with_capacity(lates.len());
+        for &late in lates {
+            let twin = &mut self.twin;
+            twin.restore(&snapshot)?;
+            twin.expect_let_go_late(belief.let_go_late + late);
+            let mut r = Runner::resume(twin, memory.clone());
+            accelerate(&mut r, swing, finger_lead, shared + 1..=swing.to_release())?;
+            let released = follow_through(&mut r, swing)?;
+            twin.fly_to(rim_z, 3.0, &Command::hold(FINGERS_OPEN))?;
+            flights.push(twin.flight_since(released));
+        }
+        Ok(flights)
+    }
+
+    /// The swing's last tick before any hand letting go `earliest` s after
+    /// the belief could have let go: the open command waits out the
+    /// latency, then the imagined hand its own (a tick's margin).
+    fn shared_until(&self, swing: &Swing, finger_lead: f64, belief: &Belief, earliest: f64) -> usize {
+        let open = swing.fingers_open_at(finger_lead);
+        let let_go = self.twin.let_go_ticks(belief.let_go_late + earliest);
+        let first_free = open + belief.latency_ticks + let_go;
+        first_free.saturating_sub(3).min(swing.to_release())
     }
 
     /// The imagined arm held at `swing`'s wind-up, from the snapshot if this

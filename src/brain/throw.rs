@@ -329,6 +329,19 @@ impl Swing {
         Ok(self)
     }
 
+    /// The swing's ticks to the release instant.
+    pub fn to_release(&self) -> usize {
+        self.accel_steps + self.coast_steps
+    }
+
+    /// The first tick at which the fingers are commanded open, for a lead
+    /// of `finger_lead` s before the release instant (1 if it is longer
+    /// than the swing).
+    pub fn fingers_open_at(&self, finger_lead: f64) -> usize {
+        let lead = (finger_lead / self.dt).round() as usize;
+        (self.to_release() + 1).saturating_sub(lead).max(1)
+    }
+
     fn duration(&self) -> f64 {
         self.accel_steps as f64 * self.dt
     }
@@ -578,6 +591,13 @@ pub(crate) fn wind_up(runner: &mut Runner, pose: Joints, lift: Option<Joints>) -
     runner.wait(WIND_UP_HOLD)
 }
 
+/// A swing winds up before it plans only at a stage-1 scale up to this:
+/// nearer its fastest, the rollouts (stage 1 is 1–3 % off them) or the
+/// cliff check ([`NEAR_CLIFF`]) may end with another shape, and the move
+/// from the arm's wind-up to the long swing's cost 0.7 s (ping-pong games
+/// on the seed table's back row).
+const WIND_UP_FIRST_BELOW: f64 = 1.0 - 2.0 * NEAR_CLIFF;
+
 /// Where the arm is to wait while the throw at `cup` is planned: the
 /// wind-up of the first swing shape (in [`plan_throw`]'s order) whose
 /// flight-model swing reaches the cup, with its kind; `None` if none does.
@@ -602,8 +622,8 @@ pub fn wind_up_pose(
         let mut aiming = Aiming::new(runner, ball, cup, belief, cfg, shape);
         let scale = aiming.stage_one().ok()?;
         let pose = match priors.known_for_wind_up(shape.kind) {
-            Some(aim) => Some(aiming.swing_for(scale, aim).ok()?.wind_up),
-            None => None,
+            Some(aim) if scale <= WIND_UP_FIRST_BELOW => Some(aiming.swing_for(scale, aim).ok()?.wind_up),
+            _ => None,
         };
         Some((pose, shape.kind))
     })
@@ -613,15 +633,32 @@ pub fn wind_up_pose(
 /// the release instant.
 pub(crate) fn swing_through(runner: &mut Runner, swing: &Swing, finger_lead: f64) -> Result<f64> {
     runner.enter(Phase::Swing);
-    let lead = (finger_lead / swing.dt).round() as usize;
-    let total = swing.accel_steps + swing.coast_steps;
-    for k in 1..=total {
-        if total - k < lead {
+    accelerate(runner, swing, finger_lead, 1..=swing.to_release())?;
+    follow_through(runner, swing)
+}
+
+/// The swing's `ticks` (1 is its first) up to the release instant, the
+/// fingers commanded open `finger_lead` s before it.
+pub(crate) fn accelerate(
+    runner: &mut Runner,
+    swing: &Swing,
+    finger_lead: f64,
+    ticks: std::ops::RangeInclusive<usize>,
+) -> Result<()> {
+    let open_at = swing.fingers_open_at(finger_lead);
+    for k in ticks {
+        if k >= open_at {
             runner.fingers = FINGERS_OPEN;
         }
         let (q, qd) = swing.accel(k);
         runner.tick(&q, &qd)?;
     }
+    Ok(())
+}
+
+/// From the release instant (now) on: the fingers open, the arm brakes to
+/// rest; returns the release instant.
+pub(crate) fn follow_through(runner: &mut Runner, swing: &Swing) -> Result<f64> {
     let t_release = runner.sense().time;
     runner.enter(Phase::FollowThrough);
     runner.fingers = FINGERS_OPEN;
@@ -635,8 +672,8 @@ pub(crate) fn swing_through(runner: &mut Runner, swing: &Swing, finger_lead: f64
 
 /// The planned swing's flights let go at [`let_go::PROBES`] against the
 /// plan, and its own (`imagined`), for the watch to tell how late the
-/// hand truly let go. The probes differ only from the fingers' opening
-/// on: they start from the plan's imagined wind-up.
+/// hand truly let go. The probes differ only from the earliest let-go
+/// on: they start from the swing imagined once to just before it.
 fn late_probes(
     imagination: &mut Imagination,
     runner: &Runner,
@@ -654,8 +691,8 @@ fn late_probes(
     };
     let mut probes: Vec<Probe> = imagined.and_then(|f| probe(0.0, f)).into_iter().collect();
     let lead = finger_lead(cfg, belief);
-    for late in let_go::PROBES {
-        let (_, flight) = imagination.rollout(runner, belief, swing, lead, rim_z, late)?;
+    let flights = imagination.let_go_at(runner, belief, swing, lead, rim_z, &let_go::PROBES)?;
+    for (late, flight) in let_go::PROBES.into_iter().zip(flights) {
         probes.extend(flight.as_ref().and_then(|f| probe(late, f)));
     }
     Ok(probes)
@@ -1482,6 +1519,15 @@ mod tests {
             // free later (the early one is pushed by the opening fingers).
             let afters: Vec<f64> = probes.iter().map(|p| p.after).collect();
             assert!(afters[2] < afters[3] && afters[3] < afters[4], "{afters:?}");
+            // A hand that lets go before the release instant: the shared
+            // part ends ticks before it, and still nothing differs.
+            let lates = [-0.03, -0.02];
+            let flights = imagination.let_go_at(runner, belief, &swing, lead, rim_z, &lates)?;
+            for (flight, late) in flights.into_iter().zip(lates) {
+                let mut fresh = Imagination::new(Twin::load(BallKind::Seed)?);
+                let (_, replayed) = fresh.rollout(runner, belief, &swing, lead, rim_z, late)?;
+                assert_eq!(flight, replayed, "late {late}");
+            }
             Ok(())
         })
     }

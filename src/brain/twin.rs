@@ -243,6 +243,15 @@ impl Twin {
         self.scene.gripper.release_jitter = late;
     }
 
+    /// Control ticks from the fingers' open command reaching the imagined
+    /// hand to its letting go, with the hand `late` s after its nominal
+    /// latency.
+    pub fn let_go_ticks(&self, late: f64) -> usize {
+        let mut gripper = self.scene.gripper.clone();
+        gripper.release_jitter = late;
+        gripper.release_ticks(self.period())
+    }
+
     /// The imagined held ball's centre.
     pub fn ball_position(&self) -> Vector3<f64> {
         self.scene.true_ball_position(0)
