@@ -618,15 +618,23 @@ pub fn wind_up_pose(
     priors: &AimPriors,
 ) -> Option<(Option<Joints>, SwingKind)> {
     check_cup(cup, belief.cups.len()).ok()?;
-    SwingShape::all(cfg, &runner.limits).iter().find_map(|shape| {
-        let mut aiming = Aiming::new(runner, ball, cup, belief, cfg, shape);
-        let scale = aiming.stage_one().ok()?;
-        let pose = match priors.known_for_wind_up(shape.kind) {
-            Some(aim) if scale <= WIND_UP_FIRST_BELOW => Some(aiming.swing_for(scale, aim).ok()?.wind_up),
-            _ => None,
+    for shape in SwingShape::all(cfg, &runner.limits) {
+        let mut aiming = Aiming::new(runner, ball, cup, belief, cfg, &shape);
+        // As in `plan_throw`: out of reach, the next shape; any other
+        // error is the plan's to report.
+        let scale = match aiming.stage_one() {
+            Err(Error::OutOfReach { .. }) => continue,
+            Err(_) => return Some((None, shape.kind)),
+            Ok(scale) => scale,
         };
-        Some((pose, shape.kind))
-    })
+        let pose = priors
+            .known_for_wind_up(shape.kind)
+            .filter(|_| scale <= WIND_UP_FIRST_BELOW)
+            .and_then(|aim| aiming.swing_for(scale, aim).ok())
+            .map(|swing| swing.wind_up);
+        return Some((pose, shape.kind));
+    }
+    None
 }
 
 /// The swing from its wind-up: accelerate, release, decelerate; returns
