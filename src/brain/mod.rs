@@ -492,14 +492,15 @@ impl<T: ThrowPlanner> Player<T> {
         // Where the flight model says only the long swing reaches, that
         // swing is aimed with its own residual from the start (the arm
         // winds up once, for it).
-        if let Some((_, kind)) = self.planner.wind_up(runner, target, belief, cfg) {
+        let wind_up = self.planner.wind_up(runner, target, belief, cfg);
+        if let Some((_, kind)) = wind_up {
             let aim = residuals.of(kind).aim_for(rim);
             if aim != arm_aim {
                 belief.cups[target] = aim;
                 return self.plan_long_only(runner, target, belief, cfg);
             }
         }
-        self.wind_up_for(runner, target, belief, cfg)?;
+        wind_up_at(runner, wind_up, belief)?;
         let plan = self.planner.plan(runner, target, belief, cfg)?;
         let aim = residuals.of(plan.kind).aim_for(rim);
         if aim == belief.cups[target] {
@@ -604,10 +605,8 @@ impl<T: ThrowPlanner> Player<T> {
         belief: &mut Belief,
         cfg: &ThrowConfig,
     ) -> Result<()> {
-        match self.planner.wind_up(runner, cup, belief, cfg) {
-            Some((Some(pose), _)) => crate::brain::throw::wind_up(runner, pose, belief.lift.take()),
-            _ => Ok(()),
-        }
+        let wind_up = self.planner.wind_up(runner, cup, belief, cfg);
+        wind_up_at(runner, wind_up, belief)
     }
 
     /// Swings and releases as `plan` says; logs the plan, its flight and
@@ -631,6 +630,19 @@ impl<T: ThrowPlanner> Player<T> {
         )?);
         log.throw = Some(plan);
         Ok(())
+    }
+}
+
+/// Winds the arm up as the planner said ([`ThrowPlanner::wind_up`]), if
+/// it gave a pose, lifting the ball on the way where the pick left that.
+fn wind_up_at(
+    runner: &mut Runner,
+    wind_up: Option<(Option<crate::brain::kinematics::Joints>, SwingKind)>,
+    belief: &mut Belief,
+) -> Result<()> {
+    match wind_up {
+        Some((Some(pose), _)) => crate::brain::throw::wind_up(runner, pose, belief.lift.take()),
+        _ => Ok(()),
     }
 }
 

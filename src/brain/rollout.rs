@@ -12,7 +12,7 @@
 use crate::brain::control::JointController;
 use crate::brain::kinematics::Joints;
 use crate::brain::runner::{FINGERS_OPEN, Memory, Runner};
-use crate::brain::throw::{Belief, Swing, accelerate, follow_through, swing_through, wind_up};
+use crate::brain::throw::{Belief, Swing, accelerate, follow_through, wind_up};
 use crate::brain::timeline::Phase;
 use crate::brain::twin::{ImaginedFlight, Twin, TwinSnapshot, TwinStart};
 use crate::error::Result;
@@ -44,6 +44,15 @@ struct WindUpKey {
     controller: JointController,
     lift: Option<Joints>,
     pose: Joints,
+}
+
+/// Where an imagined swing goes on from: the imagined runner's memory
+/// there, its next tick (1: the swing's first) and how late the imagined
+/// hand lets go.
+struct SwingFrom {
+    memory: Memory,
+    tick: usize,
+    let_go_late: f64,
 }
 
 /// One rollout's outcome: where the imagined ball comes down through the
@@ -81,9 +90,27 @@ impl Imagination {
         late: f64,
     ) -> Result<Outcome> {
         let memory = self.wind_up(runner, belief, swing)?;
+        let from = SwingFrom {
+            memory,
+            tick: 1,
+            let_go_late: belief.let_go_late + late,
+        };
+        self.swing_on(from, swing, finger_lead, rim_z)
+    }
+
+    /// The imagined swing from `from` on (the twin in the state `from.memory`
+    /// was taken in): its ticks to the release instant, the brake, and the
+    /// flight to the rims' height `rim_z`, the hand letting go
+    /// `from.let_go_late` s after its nominal latency.
+    fn swing_on(&mut self, from: SwingFrom, swing: &Swing, finger_lead: f64, rim_z: f64) -> Result<Outcome> {
         let twin = &mut self.twin;
-        twin.expect_let_go_late(belief.let_go_late + late);
-        let released = swing_through(&mut Runner::resume(twin, memory), swing, finger_lead)?;
+        twin.expect_let_go_late(from.let_go_late);
+        let mut r = Runner::resume(twin, from.memory);
+        if from.tick == 1 {
+            r.enter(Phase::Swing);
+        }
+        accelerate(&mut r, swing, finger_lead, from.tick..=swing.to_release())?;
+        let released = follow_through(&mut r, swing)?;
         let crossing = twin.fly_to(rim_z, 3.0, &Command::hold(FINGERS_OPEN))?;
         Ok((crossing, twin.flight_since(released)))
     }
@@ -113,14 +140,13 @@ impl Imagination {
         let snapshot = self.twin.snapshot()?;
         let mut flights = Vec::with_capacity(lates.len());
         for &late in lates {
-            let twin = &mut self.twin;
-            twin.restore(&snapshot)?;
-            twin.expect_let_go_late(belief.let_go_late + late);
-            let mut r = Runner::resume(twin, memory.clone());
-            accelerate(&mut r, swing, finger_lead, shared + 1..=swing.to_release())?;
-            let released = follow_through(&mut r, swing)?;
-            twin.fly_to(rim_z, 3.0, &Command::hold(FINGERS_OPEN))?;
-            flights.push(twin.flight_since(released));
+            self.twin.restore(&snapshot)?;
+            let from = SwingFrom {
+                memory: memory.clone(),
+                tick: shared + 1,
+                let_go_late: belief.let_go_late + late,
+            };
+            flights.push(self.swing_on(from, swing, finger_lead, rim_z)?.1);
         }
         Ok(flights)
     }

@@ -1391,7 +1391,7 @@ mod tests {
             assert!(plan.predicted_miss < cfg.tolerance, "{plan:?}");
             let released = execute_swing(runner, &plan.swing, None, plan.finger_lead)?;
             let swing = &plan.swing;
-            let ticks = (swing.accel_steps + swing.coast_steps) as f64;
+            let ticks = swing.to_release() as f64;
             assert!(
                 (released - wound_up - ticks * swing.dt).abs() < 1e-9,
                 "{released} {wound_up}"
