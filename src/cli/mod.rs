@@ -48,6 +48,9 @@ enum Command {
     /// Drop a ball on the table, a cup's rim or the liquid in a cup; print
     /// the rebound and the apparent restitution.
     DropTest(model::DropTestArgs),
+    /// Send a ball down into a cup at crossings along the throw (speed and
+    /// descent at the rims' height); print which come to rest in it.
+    CaptureTest(model::CaptureTestArgs),
     /// Render the scene from a camera to a PNG, after placing the balls for a seed.
     Render(vision::RenderArgs),
     /// Place the balls for a seed, find them in the overhead image, and
@@ -125,6 +128,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::ExportMjcf(a) => model::export_mjcf(a),
         Command::Simulate(a) => model::simulate(a),
         Command::DropTest(a) => model::drop_test(a),
+        Command::CaptureTest(a) => model::capture_test(a),
         Command::Render(a) => vision::render(a),
         Command::Detect(a) => vision::detect(a),
         Command::Pick(a) => pick::pick(a),

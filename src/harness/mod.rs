@@ -1,6 +1,7 @@
 //! The evaluation harness: episodes (world → observation → brain → command
 //! → world), sweeps, reports, plots and video.
 
+pub mod capture_test;
 pub mod demo;
 pub mod drop_test;
 pub mod evaluation;

@@ -433,6 +433,16 @@ impl Scene {
         nalgebra::Vector3::from_column_slice(&self.ball_qvel(i)[..3])
     }
 
+    /// Sets ball `i`'s angular velocity, given in the world frame (world
+    /// set-up and tests; its pose must be current, as after
+    /// [`Scene::place_ball`]): it is loose.
+    pub fn set_ball_spin(&mut self, i: usize, w: nalgebra::Vector3<f64>) {
+        self.looseness[i] = stepping::Looseness::LOOSE;
+        let local = self.sim.body_quat(self.ids.balls[i].body).inverse() * w;
+        let da = self.sim.model().joint_dof_adr(self.ids.balls[i].joint);
+        self.sim.qvel_mut()[da + 3..da + 6].copy_from_slice(local.as_slice());
+    }
+
     /// Sets ball `i`'s linear velocity (world set-up and tests): it is
     /// loose.
     pub fn set_ball_velocity(&mut self, i: usize, v: nalgebra::Vector3<f64>) {
