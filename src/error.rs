@@ -449,3 +449,17 @@ fn incomplete_text(expected: usize, missing: (usize, &[usize]), duplicated: (usi
 
 /// Shorthand used throughout the crate.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// `Ok(())` where `ok`, else [`Error::InvalidArgument`] naming the argument,
+/// its `value` and what was `expected` (checks of a library call's numbers).
+pub fn ensure_argument(ok: bool, name: &'static str, value: f64, expected: &'static str) -> Result<()> {
+    if ok {
+        Ok(())
+    } else {
+        Err(Error::InvalidArgument {
+            name,
+            value: value.to_string(),
+            expected,
+        })
+    }
+}

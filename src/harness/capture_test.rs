@@ -11,7 +11,7 @@
 //! makes is measured and reported beside the one asked for.
 
 use crate::brain::ballistics::BallState;
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, ensure_argument};
 use crate::plant::{Scene, check_cup};
 use crate::world::scoring;
 use nalgebra::Vector3;
@@ -43,27 +43,29 @@ pub struct Entry {
 
 impl Entry {
     fn check(&self) -> Result<()> {
-        let bad = |name, value: f64, expected| {
-            Err(Error::InvalidArgument {
-                name,
-                value: value.to_string(),
-                expected,
-            })
-        };
-        if !(self.speed.is_finite() && self.speed > 0.0 && self.speed <= 20.0) {
-            return bad("speed", self.speed, "a speed at the rims in (0, 20] m/s");
-        }
-        if !(self.descent_deg > 0.0 && self.descent_deg <= 90.0) {
-            return bad(
-                "descent",
-                self.descent_deg,
-                "a descent below the horizontal in (0, 90] degrees",
-            );
-        }
-        if !(self.topspin_rad_s.is_finite() && self.topspin_rad_s.abs() <= 1000.0) {
-            return bad("topspin", self.topspin_rad_s, "a spin within ±1000 rad/s");
-        }
-        Ok(())
+        let Entry {
+            speed,
+            descent_deg: descent,
+            topspin_rad_s: spin,
+        } = *self;
+        ensure_argument(
+            speed.is_finite() && speed > 0.0 && speed <= 20.0,
+            "speed",
+            speed,
+            "a speed at the rims in (0, 20] m/s",
+        )?;
+        ensure_argument(
+            descent > 0.0 && descent <= 90.0,
+            "descent",
+            descent,
+            "a descent below the horizontal in (0, 90] degrees",
+        )?;
+        ensure_argument(
+            spin.is_finite() && spin.abs() <= 1000.0,
+            "topspin",
+            spin,
+            "a spin within ±1000 rad/s",
+        )
     }
 }
 

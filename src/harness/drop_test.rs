@@ -7,7 +7,7 @@
 //! parameters themselves live in `mjcf/contacts_seed.xml` and
 //! `mjcf/contacts_pingpong.xml`.
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, ensure_argument};
 use crate::mujoco::GeomId;
 use crate::plant::{BallKind, Scene};
 use nalgebra::Vector3;
@@ -63,15 +63,12 @@ impl std::fmt::Display for DropReport {
 
 /// `Ok(())` for a drop height the test accepts: finite, 0 < H ≤ 5 m.
 pub fn check_height(height_m: f64) -> Result<()> {
-    if height_m.is_finite() && height_m > 0.0 && height_m <= MAX_HEIGHT_M {
-        Ok(())
-    } else {
-        Err(Error::InvalidArgument {
-            name: "height",
-            value: height_m.to_string(),
-            expected: "a finite drop height in metres, 0 < H <= 5",
-        })
-    }
+    ensure_argument(
+        height_m.is_finite() && height_m > 0.0 && height_m <= MAX_HEIGHT_M,
+        "height",
+        height_m,
+        "a finite drop height in metres, 0 < H <= 5",
+    )
 }
 
 /// Drops ball 0 of the stock scene for `ball` from `height_m` (ball bottom
@@ -264,22 +261,24 @@ pub fn impact_in(
     angle_deg: f64,
     phase: f64,
 ) -> Result<Impact> {
-    let bad = |name, value: f64, expected| {
-        Err(Error::InvalidArgument {
-            name,
-            value: value.to_string(),
-            expected,
-        })
-    };
-    if !(speed.is_finite() && speed > 0.0) {
-        return bad("speed", speed, "a finite speed above 0 m/s");
-    }
-    if !(0.0..90.0).contains(&angle_deg) {
-        return bad("angle", angle_deg, "an angle from the normal in [0, 90) degrees");
-    }
-    if !(0.0..1.0).contains(&phase) {
-        return bad("phase", phase, "a fraction of a time step in [0, 1)");
-    }
+    ensure_argument(
+        speed.is_finite() && speed > 0.0,
+        "speed",
+        speed,
+        "a finite speed above 0 m/s",
+    )?;
+    ensure_argument(
+        (0.0..90.0).contains(&angle_deg),
+        "angle",
+        angle_deg,
+        "an angle from the normal in [0, 90) degrees",
+    )?;
+    ensure_argument(
+        (0.0..1.0).contains(&phase),
+        "phase",
+        phase,
+        "a fraction of a time step in [0, 1)",
+    )?;
     let stock = scene.sim.options();
     let mut still = stock;
     still.density = 0.0;
