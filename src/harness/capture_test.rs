@@ -12,6 +12,7 @@
 
 use crate::brain::ballistics::BallState;
 use crate::error::{Error, Result, ensure_argument};
+use crate::harness::game::{FALLEN_Z, SETTLE_S, still_for};
 use crate::plant::{Scene, check_cup};
 use crate::world::scoring;
 use nalgebra::Vector3;
@@ -21,14 +22,9 @@ use serde::Serialize;
 /// starts 0.4–0.6 m back along its path and about 0.3 m above the rims,
 /// clear of every cup in front of the one it is sent to.
 const LEAD_S: f64 = 0.1;
-/// A ball slower than this (m/s) for [`SETTLE_S`] has come to rest (the
-/// referee's values, `harness::game`).
-const SETTLE_SPEED: f64 = 0.02;
-const SETTLE_S: f64 = 0.3;
-/// The longest a ball is followed after its start (s).
+/// The longest a ball is followed after its start (s); it rests or falls
+/// off as the referee says (`harness::game`).
 const GIVE_UP_S: f64 = 3.0;
-/// Below this height (m) it has fallen off the table.
-const FALLEN_Z: f64 = -0.5;
 
 /// How the ball comes down through the rims' height: its speed there (m/s),
 /// its path's angle below the horizontal (degrees) and its topspin (rad/s
@@ -183,11 +179,7 @@ fn follow(scene: &mut Scene, cup: usize, rim_z: f64) -> Result<Followed> {
             let f = (before.z - rim_z) / (before.z - p.z);
             crossed = Some(before + (p - before) * f);
         }
-        still = if (p - before).norm() / dt < SETTLE_SPEED {
-            still + dt
-        } else {
-            0.0
-        };
+        still = still_for(still, &before, &p, dt);
         before = p;
         if still >= SETTLE_S || p.z < FALLEN_Z {
             break;

@@ -25,12 +25,23 @@ use std::time::Instant;
 
 /// A ball settles once it has moved slower than this for `SETTLE_S`.
 const SETTLE_SPEED: f64 = 0.02;
-const SETTLE_S: f64 = 0.3;
+pub const SETTLE_S: f64 = 0.3;
 /// A ball still moving this long after its release is returned anyway.
 const GIVE_UP_S: f64 = 4.0;
 /// A ball below this height (m) has fallen off the table: it is returned
 /// at once (the video need not follow it to the floor).
 pub const FALLEN_Z: f64 = -0.5;
+
+/// How long (s) a ball that moved from `before` to `p` in `dt` has been
+/// still, having been still for `still` before: it settles at
+/// [`SETTLE_S`].
+pub fn still_for(still: f64, before: &Vector3<f64>, p: &Vector3<f64>, dt: f64) -> f64 {
+    if (p - before).norm() / dt < SETTLE_SPEED {
+        still + dt
+    } else {
+        0.0
+    }
+}
 
 /// What became of one released ball (ground truth).
 #[derive(Debug, Clone, Serialize)]
@@ -221,11 +232,7 @@ impl<'w> Referee<'w> {
         let outcome = self.outcomes.last_mut().expect("a loose ball was released");
         let rim_z = outcome.rims.iter().map(|r| r.z).fold(0.0, f64::max);
         outcome.note_descent(&before, &p, rim_z, dt);
-        let still = if (p - before).norm() / dt < SETTLE_SPEED {
-            still + dt
-        } else {
-            0.0
-        };
+        let still = still_for(still, &before, &p, dt);
         let done = still >= SETTLE_S || p.z < FALLEN_Z || t - t0 > GIVE_UP_S;
         if !done {
             self.loose = Some((ball, t0, p, still));
