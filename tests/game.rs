@@ -60,8 +60,9 @@ fn a_nominal_game_is_cleared_and_the_robot_sees_where_each_ball_went() {
         assert!(late.abs() < 0.0015, "read {late} s late");
     }
     // Each ball comes down past its rim's centre, in the middle of the
-    // crossings that touch neither rim (`brain::capture`): for the seed ball
-    // coming down at 40-60 degrees, 2.1-7.0 mm along the throw.
+    // crossings that go in (`brain::capture`): for the seed ball, which
+    // keeps no bounce, coming down at 40-60 degrees, r cot(theta) / 2 =
+    // 7.2-14.9 mm along the throw.
     let along: Vec<f64> = r
         .throw_log
         .iter()
@@ -72,7 +73,7 @@ fn a_nominal_game_is_cleared_and_the_robot_sees_where_each_ball_went() {
         })
         .collect();
     let mean = along.iter().sum::<f64>() / along.len() as f64;
-    assert!((0.002..0.007).contains(&mean), "{along:?}");
+    assert!((0.007..0.015).contains(&mean), "{along:?}");
     // Every cup hit once: no throw went at a cup already taken.
     let mut targets: Vec<usize> = r
         .throw_log

@@ -7,6 +7,7 @@
 //! brain learns such differences only through its sensors.
 
 use crate::brain::ballistics::FlightModel;
+use crate::brain::capture::RimContact;
 use crate::brain::kinematics::{self, Joints};
 use crate::brain::limits::Limits;
 use crate::error::Result;
@@ -150,5 +151,17 @@ pub fn flight_model(ball: BallKind) -> FlightModel {
         inertia: shape * mass * radius * radius,
         blunt_drag: 0.225,
         angular_drag: 1.5,
+    }
+}
+
+/// What a ball does on a cup's rim, from its contact values in the
+/// robot's own model files (`mjcf/contacts_*.xml`): the seed ball keeps no
+/// bounce (the seed's Bullet scene, restitution 0; its normal e on the
+/// table and cups is 0–0.14), the ping-pong ball bounces off a cup at
+/// e ≈ 0.6.
+pub fn rim_contact(ball: BallKind) -> RimContact {
+    match ball {
+        BallKind::Seed => RimContact::Dead,
+        BallKind::Pingpong => RimContact::Bounces,
     }
 }

@@ -99,6 +99,41 @@ fn fly(flight: &FlightModel, mut s: BallState, duration: f64, dt: f64) -> BallSt
 /// Steps of the comparisons' flights (s).
 const STEP: f64 = 1e-3;
 
+/// `s` at time `from` flown to time `to` (either way) in steps of about
+/// `dt`: backwards, where it would have been had it been flying then.
+fn fly_between(flight: &FlightModel, mut s: BallState, from: f64, to: f64, dt: f64) -> BallState {
+    let n = ((to - from).abs() / dt).ceil() as usize;
+    if n == 0 {
+        return s;
+    }
+    let h = (to - from) / n as f64;
+    for _ in 0..n {
+        s = flight.step(&s, h);
+    }
+    s
+}
+
+/// The ball's state `at` s after the release instant (free flight, flown
+/// back where the hand still held it) had the hand let go `late` s later
+/// than the plan expected: between the neighbouring probes' flights, linear
+/// in the lateness. `None` outside the probes.
+pub fn state_at(flight: &FlightModel, probes: &[Probe], late: f64, at: f64) -> Option<BallState> {
+    let mut probes = probes.to_vec();
+    probes.sort_by(|a, b| a.late.total_cmp(&b.late));
+    let i = probes
+        .windows(2)
+        .position(|w| w[0].late <= late && late <= w[1].late)?;
+    let (a, b) = (&probes[i], &probes[i + 1]);
+    let u = (late - a.late) / (b.late - a.late);
+    let sa = fly_between(flight, a.start, a.after, at, STEP);
+    let sb = fly_between(flight, b.start, b.after, at, STEP);
+    Some(BallState {
+        pos: sa.pos.lerp(&sb.pos, u),
+        vel: sa.vel.lerp(&sb.vel, u),
+        omega: sa.omega.lerp(&sb.omega, u),
+    })
+}
+
 /// How late the hand let go against the plan, from the flight fitted to
 /// the watched throw (`fit`, its state `fit_after` s after the release
 /// instant) and the imagined flights of the same swing let go at other
@@ -217,6 +252,30 @@ mod tests {
         // 20 ms late is beyond what it probed: no estimate.
         let far = fitted(fly_back(&flight, let_go_at(&path, 22, dt), 20, dt));
         assert_eq!(late_let_go(&flight, &far, 0.002, &probes, 0.0), None);
+    }
+
+    #[test]
+    fn the_state_between_probes_is_where_that_let_go_would_have_put_the_ball() {
+        let flight = crate::brain::knowledge::flight_model(BallKind::Seed);
+        let dt = 1e-3;
+        let path = carried_path(dt, 200);
+        let probe = |late_ticks: usize| Probe {
+            late: (late_ticks as f64 - 2.0) * dt,
+            start: let_go_at(&path, late_ticks, dt),
+            after: late_ticks as f64 * dt,
+        };
+        let probes: Vec<Probe> = [1, 2, 6, 10, 14].into_iter().map(probe).collect();
+        // On a probe: its own flight, flown back to the plan's let-go.
+        let on = state_at(&flight, &probes, 0.004, 0.002).unwrap();
+        let want = fly_back(&flight, let_go_at(&path, 6, dt), 4, dt);
+        assert!((on.pos - want.pos).norm() < 1e-9 && (on.vel - want.vel).norm() < 1e-9);
+        // Between two: within a millimetre and 2 cm/s of the let-go's own.
+        let between = state_at(&flight, &probes, 0.006, 0.002).unwrap();
+        let want = fly_back(&flight, let_go_at(&path, 8, dt), 6, dt);
+        assert!((between.pos - want.pos).norm() < 1e-3, "{between:?} {want:?}");
+        assert!((between.vel - want.vel).norm() < 0.02, "{between:?} {want:?}");
+        // Beyond the probes: nothing.
+        assert_eq!(state_at(&flight, &probes, 0.02, 0.002), None);
     }
 
     fn fly_back(flight: &FlightModel, mut s: BallState, ticks: usize, dt: f64) -> BallState {

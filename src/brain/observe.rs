@@ -41,6 +41,13 @@ const WATCH_AFTER: f64 = 0.012;
 /// How far from where the plan puts it a blob may be and still be the
 /// ball (px): a throw 10 cm off its plan at 1.3 m from the camera.
 const GATE_PX: f64 = 60.0;
+/// The smallest blob that may be the ball, as a share of the silhouette the
+/// plan's ball would make: the ball seen in part behind a rim is still
+/// taken, a stray pixel or two of yellow (a rim's edge, blended with the
+/// ball's colour in one frame) is not. On seed 1's six-cup rack a 1-pixel
+/// blob 2–3 cm nearer the plan than the ball was taken for it in three
+/// frames, and the fit followed.
+const MIN_AREA_SHARE: f64 = 0.3;
 
 /// Frames of the flight from when the planned ball is in view until just
 /// after it would pass the rims' height (`path`: the planned flight from
@@ -93,7 +100,8 @@ fn in_view(camera: &PinholeCamera, p: &Vector3<f64>, radius: f64) -> bool {
 }
 
 /// The ball's silhouette centroid in one frame: the yellow blob nearest
-/// where the camera would see the planned position, within [`GATE_PX`].
+/// where the camera would see the planned position, within [`GATE_PX`]
+/// and not under [`MIN_AREA_SHARE`] of the planned ball's size.
 /// Only the window the gate can reach is read out of the camera.
 fn sight(
     runner: &mut Runner,
@@ -114,12 +122,18 @@ fn sight(
     };
     let image = runner.capture_window(w, h, window)?;
     let distance = |c: [f64; 2]| (c[0] - expected[0]).hypot(c[1] - expected[1]);
+    let min_area = MIN_AREA_SHARE * camera.sphere_area(planned, radius);
     // A flying ball is no table-top ball: every yellow blob is looked at.
     let nearest = ball_coloured_blobs(&image, &cfg)
         .iter()
+        .filter(|b| f64::from(b.area) >= min_area)
         .map(|b| b.shifted(window.x, window.y).centroid)
         .filter(|c| distance(*c) < GATE_PX)
         .min_by(|a, b| distance(*a).total_cmp(&distance(*b)));
+    log::trace!(
+        "sighting at {:.4} s: expected at {expected:.3?}, seen at {nearest:.3?}",
+        runner.sense().time
+    );
     Ok(nearest)
 }
 
@@ -201,8 +215,8 @@ pub struct SeenFlight {
 
 /// Watches a throw released at `release_time` (the robot's clock) whose
 /// planned release state is `planned` and planned flight `path` (1 ms a
-/// point), and fits its flight: where it came down through `rim_z` and
-/// how it was seen, and the fit. `None` where too few frames found the ball.
+/// point), and fits its flight: where it came down through `rim_z`, how
+/// it was seen and the fit. `None` where too few frames found the ball.
 pub fn watch_landing(
     runner: &mut Runner,
     camera: &PinholeCamera,
@@ -211,29 +225,64 @@ pub fn watch_landing(
     path: &[Vector3<f64>],
     release_time: f64,
     rim_z: f64,
-) -> Result<Option<([f64; 2], SeenFlight, FlightFit)>> {
+) -> Result<Option<SeenLanding>> {
     let sightings = watch_flight(runner, camera, path, release_time, rim_z, flight.radius)?;
     let Some(cross) = path.windows(2).position(|w| w[0].z >= rim_z && w[1].z < rim_z) else {
         return Ok(None);
     };
-    let fit = fit_flight(
-        camera,
-        flight,
-        planned,
-        &sightings,
-        cross as f64 * 1e-3,
-        &FitPriors::default(),
-    );
-    Ok(fit.and_then(|f| {
-        let seen = SeenFlight {
-            frames: sightings.len(),
-            kept: f.kept,
-            rms_px: f.rms_px,
-            drag: f.drag,
+    let watch = Watch {
+        sightings,
+        cross_t: cross as f64 * 1e-3,
+        rim_z,
+    };
+    Ok(watch.fit(camera, flight, planned))
+}
+
+/// What a watch saw of a flight: the sightings (s after the planned
+/// release) and when the plan passed the rims' height `rim_z`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Watch {
+    pub sightings: Vec<Sighting>,
+    pub cross_t: f64,
+    pub rim_z: f64,
+}
+
+impl Watch {
+    /// The flight fitted to the sightings with `prior` as the release
+    /// state believed before they were seen, and where it came down.
+    pub fn fit(self, camera: &PinholeCamera, flight: &FlightModel, prior: &BallState) -> Option<SeenLanding> {
+        let fit = fit_flight(
+            camera,
+            flight,
+            prior,
+            &self.sightings,
+            self.cross_t,
+            &FitPriors::default(),
+        )?;
+        let how = SeenFlight {
+            frames: self.sightings.len(),
+            kept: fit.kept,
+            rms_px: fit.rms_px,
+            drag: fit.drag,
             let_go_late_s: None,
         };
-        Some((f.crossing(flight, rim_z)?, seen, f))
-    }))
+        Some(SeenLanding {
+            landing: fit.crossing(flight, self.rim_z)?,
+            how,
+            fit,
+            watch: self,
+        })
+    }
+}
+
+/// Where a watched flight came down through the rims' height, how it was
+/// seen, the fit and the watch it came from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeenLanding {
+    pub landing: [f64; 2],
+    pub how: SeenFlight,
+    pub fit: FlightFit,
+    pub watch: Watch,
 }
 
 /// A flight fitted to sightings.
@@ -542,6 +591,17 @@ impl Problem<'_, '_> {
     }
 }
 
+/// The residuals' Jacobian at `p` (residuals `r`) in the parameters
+/// `steps` frees, forward differences.
+fn jacobian(problem: &Problem, p: &Params, r: &DVector<f64>, steps: &[(usize, f64)]) -> Option<DMatrix<f64>> {
+    let mut jac = DMatrix::zeros(r.len(), steps.len());
+    for (column, &(k, h)) in steps.iter().enumerate() {
+        let rk = problem.residuals(&p.with(k, p.get(k) + h))?;
+        jac.set_column(column, &((rk - r) / h));
+    }
+    Some(jac)
+}
+
 /// Levenberg–Marquardt from `start`, with a forward-difference Jacobian.
 fn least_squares(problem: &Problem, start: Params, unknowns: Unknowns) -> Option<Params> {
     let steps = unknowns.steps();
@@ -549,11 +609,7 @@ fn least_squares(problem: &Problem, start: Params, unknowns: Unknowns) -> Option
     let mut r = problem.residuals(&p)?;
     let mut lambda = 1e-3;
     for _ in 0..30 {
-        let mut jac = DMatrix::zeros(r.len(), steps.len());
-        for (column, &(k, h)) in steps.iter().enumerate() {
-            let rk = problem.residuals(&p.with(k, p.get(k) + h))?;
-            jac.set_column(column, &((rk - &r) / h));
-        }
+        let jac = jacobian(problem, &p, &r, &steps)?;
         let jtj = jac.transpose() * &jac;
         let jtr = jac.transpose() * &r;
         let cost = r.norm_squared();

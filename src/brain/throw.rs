@@ -17,7 +17,7 @@
 //! when its fingers have opened (the brain cannot release a ball directly).
 
 use crate::brain::ballistics::{BallState, FlightModel};
-use crate::brain::capture;
+use crate::brain::capture::{self, RimContact};
 use crate::brain::kinematics::{self, Joints};
 use crate::brain::knowledge;
 use crate::brain::let_go::{self, Probe};
@@ -180,8 +180,8 @@ pub struct ThrowConfig {
     /// its lateness is believed ([`let_go::MARGIN`]).
     pub let_go_margin: f64,
     /// Whether the ball is to come down past the rim's centre, in the
-    /// middle of the crossings that touch neither rim ([`capture`]), rather
-    /// than on the centre.
+    /// middle of the crossings that go in for the way it meets a rim
+    /// ([`capture`]), rather than on the centre.
     pub past_centre: bool,
 }
 
@@ -873,6 +873,7 @@ struct Aiming<'a> {
     dt: f64,
     belief: &'a Belief,
     flight: FlightModel,
+    rim_contact: RimContact,
 }
 
 /// The wind-up and release poses that a plan's swings share, and the aim
@@ -943,6 +944,7 @@ impl<'a> Aiming<'a> {
             dt: runner.period(),
             belief,
             flight: knowledge::flight_model(ball),
+            rim_contact: knowledge::rim_contact(ball),
         }
     }
 
@@ -1004,7 +1006,11 @@ impl<'a> Aiming<'a> {
             return Ok(0.0);
         };
         let descent = (-c.vel.z).atan2(c.vel.xy().norm());
-        Ok(capture::past_centre(self.flight.radius, descent))
+        Ok(capture::past_centre(
+            self.flight.radius,
+            descent,
+            self.rim_contact,
+        ))
     }
 
     /// Stage 1: the scale whose swing the flight model lands on the rim,
