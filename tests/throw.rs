@@ -187,3 +187,30 @@ fn shards_are_disjoint_and_cover_the_sweep() {
         assert_eq!(targets.iter().filter(|t| **t == c).count(), 100);
     }
 }
+
+/// A sweep plays its episodes with one world and one brain per thread: an
+/// episode must come out as it does for a fresh brain, whichever episode
+/// came before (the planner once carried its last aims into the next run,
+/// and a sweep's game then differed from the same seed's standalone game).
+#[test]
+fn a_brain_that_played_before_plays_an_episode_as_a_fresh_one_does() {
+    let (first, second) = (16294208416658607535u64, 7960286522194355700u64);
+    let run = |brain: &mut Player<ModelPlanner>, seed: u64, target: usize| {
+        let mut world = stock_world(BallKind::Seed);
+        play::play(&mut world, brain, Planner::Model, seed, target, None).unwrap()
+    };
+    let fresh = || Player::new(BallKind::Seed, ModelPlanner::new(BallKind::Seed).unwrap()).unwrap();
+    let alone = run(&mut fresh(), second, 1);
+    let mut brain = fresh();
+    run(&mut brain, first, 0);
+    let after = run(&mut brain, second, 1);
+    assert_eq!(
+        alone.miss_m.to_bits(),
+        after.miss_m.to_bits(),
+        "{} against {}",
+        after.miss_m,
+        alone.miss_m
+    );
+    let path = |r: &play::PlayReport| r.trajectory.iter().map(|t| (t.t, t.pos)).collect::<Vec<_>>();
+    assert_eq!(path(&alone), path(&after));
+}

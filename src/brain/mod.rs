@@ -719,6 +719,7 @@ impl<T: ThrowPlanner> Brain for Player<T> {
         if let Goal::Throw { cup } = goal {
             check_cup(cup, self.knowledge.layout.cup_count())?;
         }
+        self.planner.start_over();
         let mut runner = Runner::new(body, self.knowledge.limits);
         let mut log = BrainLog::default();
         match goal {

@@ -1206,6 +1206,12 @@ pub trait ThrowPlanner {
     /// The plan is made: lets go of what planning kept for it.
     fn forget(&mut self) {}
 
+    /// A new run (an episode or a game) begins: forgets what the earlier
+    /// ones taught it, so that each plays as a fresh planner would (a
+    /// sweep reuses one per thread, and a seed must reproduce its run
+    /// whichever runs came before).
+    fn start_over(&mut self) {}
+
     /// Which swing kind the throw at `cup` will start from and where the
     /// arm is to wait, wound up, while it plans ([`wind_up_pose`]); no
     /// pose: it plans first and winds up on its way to the swing.
@@ -1266,6 +1272,15 @@ impl ThrowPlanner for ModelPlanner {
 
     fn forget(&mut self) {
         self.imagination.forget_wind_up();
+    }
+
+    /// The aims the last plans settled on are where the next ones start
+    /// their Newton steps: within a run they carry over, into the next
+    /// run they would not in a fresh player (game 18 of a seed-table sweep
+    /// threw 15 times for the standalone game's 11).
+    fn start_over(&mut self) {
+        self.imagination.forget_wind_up();
+        self.priors = AimPriors::default();
     }
 
     fn wind_up(
