@@ -84,16 +84,8 @@ pub struct Probe {
 pub const PROBES: [f64; 4] = [-0.004, 0.004, 0.008, 0.012];
 
 /// `s` flown for `duration` s (never backwards) in steps of about `dt`.
-fn fly(flight: &FlightModel, mut s: BallState, duration: f64, dt: f64) -> BallState {
-    if duration <= 0.0 {
-        return s;
-    }
-    let n = (duration / dt).ceil() as usize;
-    let h = duration / n as f64;
-    for _ in 0..n {
-        s = flight.step(&s, h);
-    }
-    s
+fn fly(flight: &FlightModel, s: BallState, duration: f64, dt: f64) -> BallState {
+    fly_between(flight, s, 0.0, duration.max(0.0), dt)
 }
 
 /// Steps of the comparisons' flights (s).

@@ -423,8 +423,7 @@ impl<T: ThrowPlanner> Player<T> {
                 }
                 None => None,
             };
-            let watched =
-                watched.map(|(w, let_go)| self.learn_from(&camera, w, let_go, &aimed, swing, &belief, log));
+            let watched = watched.map(|w| self.learn_from(&camera, w, &aimed, swing, &belief, log));
             log.throws.push(game::ThrowRecord {
                 target,
                 rim: rim.into(),
@@ -530,17 +529,15 @@ impl<T: ThrowPlanner> Player<T> {
         self.planner.plan(runner, target, belief, &long_only)
     }
 
-    /// Learns from a watched throw of a `kind` swing (its flight seen,
-    /// fitted from the state `let_go` s after the release instant): how
+    /// Learns from a watched throw of a `kind` swing (its flight seen, and
+    /// when the fit's clock starts: s after the release instant): how
     /// late the hand let go, and what is left of the miss once that is
     /// accounted for, per metre of throw. Returns the landing and how the
     /// flight was seen.
-    #[allow(clippy::too_many_arguments)]
     fn learn_from(
         &self,
         camera: &PinholeCamera,
-        w: observe::SeenLanding,
-        let_go: f64,
+        (w, let_go): (observe::SeenLanding, f64),
         aimed: &Vector3<f64>,
         kind: SwingKind,
         belief: &Belief,
