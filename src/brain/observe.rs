@@ -43,10 +43,10 @@ const WATCH_AFTER: f64 = 0.012;
 const GATE_PX: f64 = 60.0;
 /// The smallest blob that may be the ball, as a share of the silhouette the
 /// plan's ball would make: the ball seen in part behind a rim is still
-/// taken, a stray pixel or two of yellow (a rim's edge, blended with the
-/// ball's colour in one frame) is not. On seed 1's six-cup rack a 1-pixel
-/// blob 2–3 cm nearer the plan than the ball was taken for it in three
-/// frames, and the fit followed.
+/// taken, a stray pixel or two of the scene in the balls' colour range is
+/// not. On seed 1's six-cup rack one still pixel of the rack, nearer the
+/// plan (2–3 cm off) than the ball's 260–276 pixels, was taken for the
+/// ball in three frames, and the fit followed.
 const MIN_AREA_SHARE: f64 = 0.3;
 
 /// Frames of the flight from when the planned ball is in view until just
