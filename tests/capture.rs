@@ -67,20 +67,13 @@ fn both_balls_go_in_clean_across_the_clean_window() {
     clean_entries_go_in(BallKind::Pingpong, Table::Seed, entry(4.0, 48.0));
 }
 
-/// The crossings (as `capture::clean_window` gives them) that go in for a
-/// ball that keeps no bounce.
-fn no_bounce_window(table: Table, radius: f64, descent: f64) -> (f64, f64) {
-    let inner = table.cup().inner_rim_radius();
-    (radius / descent.tan() - inner, inner)
-}
-
 /// The seed ball goes in across the no-bounce window, touching the rims
 /// where the clean window ends, and not from 6 mm past its far edge.
 fn the_seed_ball_goes_in_off_the_rims(table: Table, entry: Entry) {
     let ball = BallKind::Seed;
     let radius = knowledge::flight_model(ball).radius;
     let descent = entry.descent_deg.to_radians();
-    let (near, far) = no_bounce_window(table, radius, descent);
+    let (near, far) = capture::window(&table.cup(), radius, descent, capture::RimContact::Dead);
     let shots = scan(ball, table, entry, &inside((near, far)));
     let out: Vec<f64> = shots.iter().filter(|s| !s.captured).map(|s| s.along_m).collect();
     assert!(

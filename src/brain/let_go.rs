@@ -105,13 +105,19 @@ fn fly_between(flight: &FlightModel, mut s: BallState, from: f64, to: f64, dt: f
     s
 }
 
+/// `probes` from the earliest let-go to the latest.
+fn by_lateness(probes: &[Probe]) -> Vec<Probe> {
+    let mut probes = probes.to_vec();
+    probes.sort_by(|a, b| a.late.total_cmp(&b.late));
+    probes
+}
+
 /// The ball's state `at` s after the release instant (free flight, flown
 /// back where the hand still held it) had the hand let go `late` s later
 /// than the plan expected: between the neighbouring probes' flights, linear
 /// in the lateness. `None` outside the probes.
 pub fn state_at(flight: &FlightModel, probes: &[Probe], late: f64, at: f64) -> Option<BallState> {
-    let mut probes = probes.to_vec();
-    probes.sort_by(|a, b| a.late.total_cmp(&b.late));
+    let probes = by_lateness(probes);
     let i = probes
         .windows(2)
         .position(|w| w[0].late <= late && late <= w[1].late)?;
@@ -140,8 +146,7 @@ pub fn late_let_go(
     probes: &[Probe],
     rim_z: f64,
 ) -> Option<LateLetGo> {
-    let mut probes = probes.to_vec();
-    probes.sort_by(|a, b| a.late.total_cmp(&b.late));
+    let probes = by_lateness(probes);
     let own = probes.iter().find(|p| p.late == 0.0)?;
     let compare_at = probes.iter().map(|p| p.after).fold(fit_after, f64::max) + STEP;
     let seen = fly(&fit.flight(flight), fit.start, compare_at - fit_after, STEP).vel;

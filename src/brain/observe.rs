@@ -591,17 +591,6 @@ impl Problem<'_, '_> {
     }
 }
 
-/// The residuals' Jacobian at `p` (residuals `r`) in the parameters
-/// `steps` frees, forward differences.
-fn jacobian(problem: &Problem, p: &Params, r: &DVector<f64>, steps: &[(usize, f64)]) -> Option<DMatrix<f64>> {
-    let mut jac = DMatrix::zeros(r.len(), steps.len());
-    for (column, &(k, h)) in steps.iter().enumerate() {
-        let rk = problem.residuals(&p.with(k, p.get(k) + h))?;
-        jac.set_column(column, &((rk - r) / h));
-    }
-    Some(jac)
-}
-
 /// Levenberg–Marquardt from `start`, with a forward-difference Jacobian.
 fn least_squares(problem: &Problem, start: Params, unknowns: Unknowns) -> Option<Params> {
     let steps = unknowns.steps();
@@ -609,7 +598,11 @@ fn least_squares(problem: &Problem, start: Params, unknowns: Unknowns) -> Option
     let mut r = problem.residuals(&p)?;
     let mut lambda = 1e-3;
     for _ in 0..30 {
-        let jac = jacobian(problem, &p, &r, &steps)?;
+        let mut jac = DMatrix::zeros(r.len(), steps.len());
+        for (column, &(k, h)) in steps.iter().enumerate() {
+            let rk = problem.residuals(&p.with(k, p.get(k) + h))?;
+            jac.set_column(column, &((rk - &r) / h));
+        }
         let jtj = jac.transpose() * &jac;
         let jtr = jac.transpose() * &r;
         let cost = r.norm_squared();
