@@ -137,50 +137,89 @@ pub fn state_at(flight: &FlightModel, probes: &[Probe], late: f64, at: f64) -> O
 /// instant) and the imagined flights of the same swing let go at other
 /// times (`probes`, the plan's own among them, `late` 0). The velocities
 /// are compared once every flight is free; the lateness is where the
-/// fitted velocity meets the probes' (linear between neighbours). `None`
-/// outside the probes or without the plan's own.
+/// fitted velocity meets the probes' (linear between neighbours), never
+/// before `earliest` (s against the plan): a hand cannot let go before it
+/// is told, and the probes before that are let-gos through fingers not yet
+/// clear, which push the ball aside (see `mjcf/realistic.toml`), so a
+/// sideways miss would be read as an early hand and never corrected.
+/// `None` beyond the probes or without the plan's own.
 pub fn late_let_go(
     flight: &FlightModel,
     fit: &FlightFit,
     fit_after: f64,
     probes: &[Probe],
     rim_z: f64,
+    earliest: f64,
 ) -> Option<LateLetGo> {
     let probes = by_lateness(probes);
-    let own = probes.iter().find(|p| p.late == 0.0)?;
     let compare_at = probes.iter().map(|p| p.after).fold(fit_after, f64::max) + STEP;
     let seen = fly(&fit.flight(flight), fit.start, compare_at - fit_after, STEP).vel;
-    let v: Vec<Vector3<f64>> = probes
-        .iter()
-        .map(|p| fly(flight, p.start, compare_at - p.after, STEP).vel)
-        .collect();
-    // The nearest point to the fitted velocity on the probes' polyline.
-    let (segment, along, _) = v
+    let mut line = Vec::with_capacity(probes.len());
+    for p in &probes {
+        let vel = fly(flight, p.start, compare_at - p.after, STEP).vel;
+        let (land, _) = flight.cross_descending(&p.start, rim_z, STEP, 3.0)?;
+        line.push(Knot {
+            late: p.late,
+            vel,
+            land: land.pos,
+        });
+    }
+    let own = line.iter().find(|k| k.late == 0.0)?.land;
+    let floored = cut_before(&mut line, earliest)?;
+    let (segment, along, _) = line
         .windows(2)
         .enumerate()
         .map(|(i, w)| {
-            let d = w[1] - w[0];
-            let s = ((seen - w[0]).dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
-            (i, s, (w[0] + d * s - seen).norm())
+            let d = w[1].vel - w[0].vel;
+            let s = ((seen - w[0].vel).dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
+            (i, s, (w[0].vel + d * s - seen).norm())
         })
         .min_by(|a, b| a.2.total_cmp(&b.2))?;
-    let last = v.len() - 2;
-    if (segment == 0 && along == 0.0) || (segment == last && along == 1.0) {
+    let last = line.len() - 2;
+    if (segment == 0 && along == 0.0 && !floored) || (segment == last && along == 1.0) {
         return None;
     }
-    let (a, b) = (&probes[segment], &probes[segment + 1]);
-    let late = a.late + along * (b.late - a.late);
-    let land = |p: &Probe| {
-        flight
-            .cross_descending(&p.start, rim_z, STEP, 3.0)
-            .map(|(c, _)| c.pos)
-    };
-    let (la, lb, l0) = (land(a)?, land(b)?, land(own)?);
-    let at = la + (lb - la) * along;
+    let at = line[segment].lerp(&line[segment + 1], along);
     Some(LateLetGo {
-        late,
-        shift: [at.x - l0.x, at.y - l0.y],
+        late: at.late,
+        shift: [at.land.x - own.x, at.land.y - own.y],
     })
+}
+
+/// One probe as the let-go reading sees it: its lateness, its velocity
+/// once free, and where it comes down at the rims' height.
+#[derive(Debug, Clone, Copy)]
+struct Knot {
+    late: f64,
+    vel: Vector3<f64>,
+    land: Vector3<f64>,
+}
+
+impl Knot {
+    fn lerp(&self, other: &Knot, u: f64) -> Knot {
+        Knot {
+            late: self.late + u * (other.late - self.late),
+            vel: self.vel.lerp(&other.vel, u),
+            land: self.land.lerp(&other.land, u),
+        }
+    }
+}
+
+/// Cuts the probes' polyline (sorted by lateness) at `earliest`: whether
+/// it was cut, so that its first knot is a bound and not the last probe.
+/// `None` when fewer than two knots are left.
+fn cut_before(line: &mut Vec<Knot>, earliest: f64) -> Option<bool> {
+    let i = line.iter().position(|k| k.late >= earliest)?;
+    if i > 0 {
+        let (a, b) = (line[i - 1], line[i]);
+        if b.late > earliest {
+            line[i - 1] = a.lerp(&b, (earliest - a.late) / (b.late - a.late));
+            line.drain(..i - 1);
+        } else {
+            line.drain(..i);
+        }
+    }
+    (line.len() >= 2).then_some(i > 0)
 }
 
 #[cfg(test)]
@@ -226,7 +265,7 @@ mod tests {
         // plan's let-go: the true flight, as if it had been flying then
         // (the observer's back-extrapolation).
         let late = fitted(fly_back(&flight, let_go_at(&path, 9, dt), 7, dt));
-        let seen = late_let_go(&flight, &late, 0.002, &probes, 0.0).expect("an estimate");
+        let seen = late_let_go(&flight, &late, 0.002, &probes, 0.0, f64::NEG_INFINITY).expect("an estimate");
         assert!((seen.late - 0.007).abs() < 5e-4, "{seen:?}");
         // The landing moves as the two let-gos' flights say.
         let land = |k: usize| {
@@ -242,13 +281,58 @@ mod tests {
             (seen.shift[0] - moved.x).hypot(seen.shift[1] - moved.y) < 2e-3,
             "{seen:?} against {moved:?}"
         );
-        let on_time =
-            late_let_go(&flight, &fitted(let_go_at(&path, 2, dt)), 0.002, &probes, 0.0).expect("an estimate");
+        let on_time = late_let_go(
+            &flight,
+            &fitted(let_go_at(&path, 2, dt)),
+            0.002,
+            &probes,
+            0.0,
+            f64::NEG_INFINITY,
+        )
+        .expect("an estimate");
         assert!(on_time.late.abs() < 3e-4, "{on_time:?}");
         assert!(on_time.shift[0].hypot(on_time.shift[1]) < 1e-3, "{on_time:?}");
         // 20 ms late is beyond what it probed: no estimate.
         let far = fitted(fly_back(&flight, let_go_at(&path, 22, dt), 20, dt));
-        assert_eq!(late_let_go(&flight, &far, 0.002, &probes, 0.0), None);
+        assert_eq!(
+            late_let_go(&flight, &far, 0.002, &probes, 0.0, f64::NEG_INFINITY),
+            None
+        );
+    }
+
+    #[test]
+    fn a_let_go_is_never_read_before_the_earliest_the_hand_can_let_go() {
+        let flight = crate::brain::knowledge::flight_model(BallKind::Seed);
+        let dt = 1e-3;
+        let path = carried_path(dt, 200);
+        let probe = |late_ticks: i64| Probe {
+            late: late_ticks as f64 * dt,
+            start: let_go_at(&path, (3 + late_ticks) as usize, dt),
+            after: (3 + late_ticks) as f64 * dt,
+        };
+        let probes: Vec<Probe> = [-2, 0, 4, 8, 12].into_iter().map(probe).collect();
+        let read = |tick: usize, earliest: f64| {
+            let fit = fitted(fly_back(&flight, let_go_at(&path, tick, dt), tick - 3, dt));
+            late_let_go(&flight, &fit, 0.003, &probes, 0.0, earliest)
+        };
+        // A flight let go 1 ms early (tick 2) reads early without a floor,
+        // and at the floor with one: the plan's own let-go, no shift.
+        let fit = fitted(let_go_at(&path, 2, dt));
+        let free = late_let_go(&flight, &fit, 0.002, &probes, 0.0, f64::NEG_INFINITY).expect("an estimate");
+        assert!((free.late + 0.001).abs() < 3e-4, "{free:?}");
+        let floored = late_let_go(&flight, &fit, 0.002, &probes, 0.0, 0.0).expect("an estimate");
+        assert_eq!(floored.late, 0.0, "{floored:?}");
+        assert!(floored.shift[0].hypot(floored.shift[1]) < 1e-9, "{floored:?}");
+        // A floor between probes: an on-time flight reads there, moved as
+        // a let-go that late would have moved it.
+        let at_floor = read(3, 0.002).expect("an estimate");
+        assert_eq!(at_floor.late, 0.002, "{at_floor:?}");
+        let between = read(5, f64::NEG_INFINITY).expect("an estimate");
+        let d = (at_floor.shift[0] - between.shift[0]).hypot(at_floor.shift[1] - between.shift[1]);
+        assert!(d < 2e-3, "{at_floor:?} against {between:?}");
+        // A flight later than the floor reads as it did without one.
+        let late = read(10, 0.002).expect("an estimate");
+        assert!((late.late - 0.007).abs() < 5e-4, "{late:?}");
     }
 
     #[test]

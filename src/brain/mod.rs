@@ -543,7 +543,8 @@ impl<T: ThrowPlanner> Player<T> {
         belief: &Belief,
         log: &mut BrainLog,
     ) -> ([f64; 2], observe::SeenFlight) {
-        let (w, late) = self.read_let_go(camera, w, let_go, aimed.z, log);
+        let earliest = -belief.let_go_late;
+        let (w, late) = self.read_let_go(camera, w, (let_go, earliest), aimed.z, log);
         let (seen, mut how) = (w.landing, w.how);
         match late {
             Some(l) => {
@@ -566,12 +567,14 @@ impl<T: ThrowPlanner> Player<T> {
     /// fitted part of the way towards the plan's and read early (a hand
     /// 6 ms late read 4.3 ms, the landing seen 6.3 mm long); fitted again
     /// about the flight that the first reading says, it is read again
-    /// (4.6 ms, 5.3 mm; a second refit changes that by 0.01 ms).
+    /// (4.6 ms, 5.3 mm; a second refit changes that by 0.01 ms). Never
+    /// `earliest` (s against the plan) or sooner: the hand's nominal
+    /// latency, before which it cannot let go.
     fn read_let_go(
         &self,
         camera: &PinholeCamera,
         w: observe::SeenLanding,
-        let_go: f64,
+        (let_go, earliest): (f64, f64),
         rim_z: f64,
         log: &BrainLog,
     ) -> (observe::SeenLanding, Option<let_go::LateLetGo>) {
@@ -579,8 +582,9 @@ impl<T: ThrowPlanner> Player<T> {
         let Some(plan) = log.throw.as_ref() else {
             return (w, None);
         };
-        let read =
-            |w: &observe::SeenLanding| let_go::late_let_go(flight, &w.fit, let_go, &plan.probes, rim_z);
+        let read = |w: &observe::SeenLanding| {
+            let_go::late_let_go(flight, &w.fit, let_go, &plan.probes, rim_z, earliest)
+        };
         let Some(first) = read(&w) else {
             return (w, None);
         };
