@@ -20,7 +20,7 @@ use crate::brain::observe::FlightFit;
 use nalgebra::Vector3;
 
 /// A swing is timed for the hand to let go this long (s) after its release
-/// instant rather than at it: a hand early by a tick lets go while the arm
+/// instant rather than at it, whatever lateness is believed: a hand early by a tick lets go while the arm
 /// still accelerates, and the fingers behind the ball push it aside (seen:
 /// 2–7 cm sideways on the seed table's back row, with the belief 1 ms too
 /// late), while a late one only throws a little slower, which the twin
@@ -166,7 +166,7 @@ pub fn late_let_go(
     }
     let own = line.iter().find(|k| k.late == 0.0)?.land;
     let floored = cut_before(&mut line, earliest)?;
-    let (segment, along, _) = line
+    let (segment, along, off) = line
         .windows(2)
         .enumerate()
         .map(|(i, w)| {
@@ -176,6 +176,10 @@ pub fn late_let_go(
         })
         .min_by(|a, b| a.2.total_cmp(&b.2))?;
     let last = line.len() - 2;
+    log::debug!(
+        "let-go reading: segment {segment} along {along:.3} off {:.4} m/s",
+        off
+    );
     if (segment == 0 && along == 0.0 && !floored) || (segment == last && along == 1.0) {
         return None;
     }

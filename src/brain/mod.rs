@@ -457,21 +457,9 @@ impl<T: ThrowPlanner> Player<T> {
         belief: &mut Belief,
         residuals: &game::Residuals,
     ) -> Result<ThrowPlan> {
-        let with_margin = self.throw.clone();
-        let (mut plan, cfg) = match self.plan_aimed_with(runner, target, rim, belief, residuals, &with_margin)
-        {
-            Err(crate::Error::OutOfReach { .. }) if with_margin.let_go_margin > 0.0 => {
-                let none = ThrowConfig {
-                    let_go_margin: 0.0,
-                    ..with_margin
-                };
-                (
-                    self.plan_aimed_with(runner, target, rim, belief, residuals, &none)?,
-                    none,
-                )
-            }
-            other => (other?, with_margin),
-        };
+        let (mut plan, cfg) = margin_if_in_reach(&self.throw.clone(), |cfg| {
+            self.plan_aimed_with(runner, target, rim, belief, residuals, cfg)
+        })?;
         // Every throw of a game is watched.
         self.planner.probe_let_go(runner, belief, &mut plan, &cfg)?;
         Ok(plan)
@@ -622,9 +610,10 @@ impl<T: ThrowPlanner> Player<T> {
         log: &mut BrainLog,
     ) -> Result<()> {
         let mut belief = belief.clone();
-        let cfg = self.throw.clone();
-        self.wind_up_for(runner, cup, &mut belief, &cfg)?;
-        let plan = self.planner.plan(runner, cup, &belief, &cfg)?;
+        let (plan, _) = margin_if_in_reach(&self.throw.clone(), |cfg| {
+            self.wind_up_for(runner, cup, &mut belief, cfg)?;
+            self.planner.plan(runner, cup, &belief, cfg)
+        })?;
         self.execute(runner, plan, &belief, log)
     }
 
@@ -664,6 +653,26 @@ impl<T: ThrowPlanner> Player<T> {
         )?);
         log.throw = Some(plan);
         Ok(())
+    }
+}
+
+/// A plan under `cfg`, its hand letting go the margin after the release
+/// instant, or, where the margin's lost speed puts the cup out of reach,
+/// under none (letting go on the instant): with the config it was made
+/// under.
+fn margin_if_in_reach<T>(
+    cfg: &ThrowConfig,
+    mut plan: impl FnMut(&ThrowConfig) -> Result<T>,
+) -> Result<(T, ThrowConfig)> {
+    match plan(cfg) {
+        Err(crate::Error::OutOfReach { .. }) if cfg.let_go_margin > 0.0 => {
+            let none = ThrowConfig {
+                let_go_margin: 0.0,
+                ..cfg.clone()
+            };
+            Ok((plan(&none)?, none))
+        }
+        other => Ok((other?, cfg.clone())),
     }
 }
 

@@ -708,9 +708,15 @@ fn late_probes(
 
 /// The fingers' lead for a swing: the nominal latency plus the lateness
 /// believed, less the margin (the twin's hand, late by the whole belief,
-/// then lets go that margin after the release instant).
+/// then lets go that margin after the release instant). Less than the
+/// nominal where less than the margin is believed: the world's arm is not
+/// the twin's (its servos' gains differ by up to 10 %, so it reaches the
+/// release speed a little later or sooner), and a hand that lets go on
+/// the instant had its ball pushed 2-5 cm aside at back cups, throw after
+/// throw (seed-table games with a hand 0.1-0.3 ms late; these had cleared
+/// in 15-16 throws, and clear in 10 with the margin).
 fn finger_lead(cfg: &ThrowConfig, belief: &Belief) -> f64 {
-    cfg.finger_lead + (belief.let_go_late - cfg.let_go_margin).max(0.0)
+    cfg.finger_lead + belief.let_go_late - cfg.let_go_margin
 }
 
 /// Which planner throws.
@@ -1330,11 +1336,15 @@ mod tests {
     }
 
     #[test]
-    fn the_fingers_open_earlier_by_what_is_believed_less_the_margin() {
+    fn the_fingers_open_by_what_is_believed_less_the_margin() {
         let cfg = ThrowConfig::default();
-        // Nothing learned, or less than the margin: the nominal lead.
-        assert_eq!(finger_lead(&cfg, &believing(0.0)), cfg.finger_lead);
-        assert_eq!(finger_lead(&cfg, &believing(0.001)), cfg.finger_lead);
+        // Nothing learned: the margin later than the nominal lead, so that
+        // a hand on time lets go the margin after the release instant.
+        let lead = finger_lead(&cfg, &believing(0.0));
+        assert!(
+            (lead - (cfg.finger_lead - let_go::MARGIN)).abs() < 1e-12,
+            "{lead}"
+        );
         let lead = finger_lead(&cfg, &believing(0.006));
         assert!(
             (lead - cfg.finger_lead - (0.006 - let_go::MARGIN)).abs() < 1e-12,
