@@ -20,11 +20,12 @@ use crate::brain::observe::FlightFit;
 use nalgebra::Vector3;
 
 /// A swing is timed for the hand to let go this long (s) after its release
-/// instant rather than at it, whatever lateness is believed: a hand early by a tick lets go while the arm
-/// still accelerates, and the fingers behind the ball push it aside (seen:
-/// 2–7 cm sideways on the seed table's back row, with the belief 1 ms too
-/// late), while a late one only throws a little slower, which the twin
-/// expects. The readings scatter by about 1 ms. A cup that the margin's
+/// instant rather than at it, whatever lateness is believed: a hand early
+/// by a tick lets go while the arm still accelerates, and the fingers
+/// behind the ball push it aside (seen: 2–7 cm sideways on the seed
+/// table's back row, with the belief 1 ms too late, and 2–5 cm with a hand
+/// on time letting go on the instant), while a late one only throws a
+/// little slower, which the twin expects. The readings scatter by about 1 ms. A cup that the margin's
 /// lost speed puts out of reach is thrown at with none.
 pub const MARGIN: f64 = 0.002;
 
