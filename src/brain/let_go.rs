@@ -143,7 +143,8 @@ pub fn state_at(flight: &FlightModel, probes: &[Probe], late: f64, at: f64) -> O
 /// is told, and the probes before that are let-gos through fingers not yet
 /// clear, which push the ball aside (see `mjcf/realistic.toml`), so a
 /// sideways miss would be read as an early hand and never corrected.
-/// `None` beyond the probes or without the plan's own.
+/// `None` beyond the probes, without the plan's own, or [`UNEXPLAINED`]
+/// by any of them.
 pub fn late_let_go(
     flight: &FlightModel,
     fit: &FlightFit,
@@ -181,7 +182,7 @@ pub fn late_let_go(
         "let-go reading: segment {segment} along {along:.3} off {:.4} m/s",
         off
     );
-    if (segment == 0 && along == 0.0 && !floored) || (segment == last && along == 1.0) {
+    if off > UNEXPLAINED || (segment == 0 && along == 0.0 && !floored) || (segment == last && along == 1.0) {
         return None;
     }
     let at = line[segment].lerp(&line[segment + 1], along);
@@ -190,6 +191,17 @@ pub fn late_let_go(
         shift: [at.land.x - own.x, at.land.y - own.y],
     })
 }
+
+/// A fitted velocity this far (m/s) from every let-go's is no reading: the
+/// ball was pushed (the fingers, a servo the twin does not have), not let
+/// go at another time. 0.05 m/s moves a half-second flight's landing
+/// 2.5 cm, several times what the watch's landings err by (90th
+/// percentile 3.3 mm on the seed table, 6.7 mm on the regulation one).
+/// Measured: clean readings 0.001–0.027 m/s off; pushed throws 0.05–0.13
+/// m/s (seed table, game 18 of its sweep) and a long swing's first throw
+/// 0.20 m/s, read 11.2 ms for a hand 7.0 ms late (regulation table, game
+/// 16, seed 9018883062403043925: then 22 throws to clear it, now 10).
+pub const UNEXPLAINED: f64 = 0.05;
 
 /// One probe as the let-go reading sees it: its lateness, its velocity
 /// once free, and where it comes down at the rims' height.
@@ -330,14 +342,37 @@ mod tests {
         assert!(floored.shift[0].hypot(floored.shift[1]) < 1e-9, "{floored:?}");
         // A floor between probes: an on-time flight reads there, moved as
         // a let-go that late would have moved it.
-        let at_floor = read(3, 0.002).expect("an estimate");
-        assert_eq!(at_floor.late, 0.002, "{at_floor:?}");
-        let between = read(5, f64::NEG_INFINITY).expect("an estimate");
+        let at_floor = read(3, 0.001).expect("an estimate");
+        assert_eq!(at_floor.late, 0.001, "{at_floor:?}");
+        let between = read(4, f64::NEG_INFINITY).expect("an estimate");
         let d = (at_floor.shift[0] - between.shift[0]).hypot(at_floor.shift[1] - between.shift[1]);
         assert!(d < 2e-3, "{at_floor:?} against {between:?}");
         // A flight later than the floor reads as it did without one.
-        let late = read(10, 0.002).expect("an estimate");
+        let late = read(10, 0.001).expect("an estimate");
         assert!((late.late - 0.007).abs() < 5e-4, "{late:?}");
+    }
+
+    #[test]
+    fn a_flight_no_let_go_explains_is_no_reading() {
+        let flight = crate::brain::knowledge::flight_model(BallKind::Seed);
+        let dt = 1e-3;
+        let path = carried_path(dt, 200);
+        let probe = |late_ticks: i64| Probe {
+            late: late_ticks as f64 * dt,
+            start: let_go_at(&path, (3 + late_ticks) as usize, dt),
+            after: (3 + late_ticks) as f64 * dt,
+        };
+        let probes: Vec<Probe> = [-2, 0, 4, 8, 12].into_iter().map(probe).collect();
+        // The hand let go 5 ms late, and something pushed the ball
+        // sideways: by a little, read as before; by more, no reading.
+        let pushed = |by: f64| {
+            let mut s = fly_back(&flight, let_go_at(&path, 8, dt), 5, dt);
+            s.vel.y += by;
+            late_let_go(&flight, &fitted(s), 0.003, &probes, 0.0, f64::NEG_INFINITY)
+        };
+        let nudged = pushed(0.5 * UNEXPLAINED).expect("an estimate");
+        assert!((nudged.late - 0.005).abs() < 5e-4, "{nudged:?}");
+        assert_eq!(pushed(2.0 * UNEXPLAINED), None);
     }
 
     #[test]
