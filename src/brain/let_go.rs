@@ -173,7 +173,10 @@ pub fn late_let_go(
         .enumerate()
         .map(|(i, w)| {
             let d = w[1].vel - w[0].vel;
-            let s = ((seen - w[0].vel).dot(&d) / d.norm_squared()).clamp(0.0, 1.0);
+            let s = match d.norm_squared() {
+                n if n > 0.0 => ((seen - w[0].vel).dot(&d) / n).clamp(0.0, 1.0),
+                _ => 0.0,
+            };
             (i, s, (w[0].vel + d * s - seen).norm())
         })
         .min_by(|a, b| a.2.total_cmp(&b.2))?;
@@ -226,10 +229,13 @@ impl Knot {
 /// it was cut, so that its first knot is a bound and not the last probe.
 /// `None` when fewer than two knots are left.
 fn cut_before(line: &mut Vec<Knot>, earliest: f64) -> Option<bool> {
-    let i = line.iter().position(|k| k.late >= earliest)?;
+    // Within a nanosecond of a probe the floor is that probe: a belief of
+    // a rounding error's size had put a knot on the plan's own, and the
+    // zero-length segment between them read NaN.
+    let i = line.iter().position(|k| k.late >= earliest - 1e-9)?;
     if i > 0 {
         let (a, b) = (line[i - 1], line[i]);
-        if b.late > earliest {
+        if b.late > earliest + 1e-9 {
             line[i - 1] = a.lerp(&b, (earliest - a.late) / (b.late - a.late));
             line.drain(..i - 1);
         } else {
@@ -347,6 +353,12 @@ mod tests {
         let between = read(4, f64::NEG_INFINITY).expect("an estimate");
         let d = (at_floor.shift[0] - between.shift[0]).hypot(at_floor.shift[1] - between.shift[1]);
         assert!(d < 2e-3, "{at_floor:?} against {between:?}");
+        // A floor a rounding error from a probe is that probe (a belief of
+        // -2e-19 s had read NaN).
+        for earliest in [-2e-19, 2e-19] {
+            let at = late_let_go(&flight, &fit, 0.002, &probes, 0.0, earliest).expect("an estimate");
+            assert!(at.late.abs() < 1e-12 && at.shift[0].is_finite(), "{at:?}");
+        }
         // A flight later than the floor reads as it did without one.
         let late = read(10, 0.001).expect("an estimate");
         assert!((late.late - 0.007).abs() < 5e-4, "{late:?}");
