@@ -323,17 +323,23 @@ mod tests {
         );
     }
 
+    /// Probes of a plan letting go at tick 3 of `path`: 2 ms early to
+    /// 12 ms late.
+    fn probes_about_tick_3(path: &[Vector3<f64>], dt: f64) -> Vec<Probe> {
+        let probe = |late_ticks: i64| Probe {
+            late: late_ticks as f64 * dt,
+            start: let_go_at(path, (3 + late_ticks) as usize, dt),
+            after: (3 + late_ticks) as f64 * dt,
+        };
+        [-2, 0, 4, 8, 12].into_iter().map(probe).collect()
+    }
+
     #[test]
     fn a_let_go_is_never_read_before_the_earliest_the_hand_can_let_go() {
         let flight = crate::brain::knowledge::flight_model(BallKind::Seed);
         let dt = 1e-3;
         let path = carried_path(dt, 200);
-        let probe = |late_ticks: i64| Probe {
-            late: late_ticks as f64 * dt,
-            start: let_go_at(&path, (3 + late_ticks) as usize, dt),
-            after: (3 + late_ticks) as f64 * dt,
-        };
-        let probes: Vec<Probe> = [-2, 0, 4, 8, 12].into_iter().map(probe).collect();
+        let probes = probes_about_tick_3(&path, dt);
         let read = |tick: usize, earliest: f64| {
             let fit = fitted(fly_back(&flight, let_go_at(&path, tick, dt), tick - 3, dt));
             late_let_go(&flight, &fit, 0.003, &probes, 0.0, earliest)
@@ -369,12 +375,7 @@ mod tests {
         let flight = crate::brain::knowledge::flight_model(BallKind::Seed);
         let dt = 1e-3;
         let path = carried_path(dt, 200);
-        let probe = |late_ticks: i64| Probe {
-            late: late_ticks as f64 * dt,
-            start: let_go_at(&path, (3 + late_ticks) as usize, dt),
-            after: (3 + late_ticks) as f64 * dt,
-        };
-        let probes: Vec<Probe> = [-2, 0, 4, 8, 12].into_iter().map(probe).collect();
+        let probes = probes_about_tick_3(&path, dt);
         // The hand let go 5 ms late, and something pushed the ball
         // sideways: by a little, read as before; by more, no reading.
         let pushed = |by: f64| {
