@@ -25,8 +25,9 @@ use nalgebra::Vector3;
 /// behind the ball push it aside (seen: 2–7 cm sideways on the seed
 /// table's back row, with the belief 1 ms too late, and 2–5 cm with a hand
 /// on time letting go on the instant), while a late one only throws a
-/// little slower, which the twin expects. The readings scatter by about 1 ms. A cup that the margin's
-/// lost speed puts out of reach is thrown at with none.
+/// little slower, which the twin expects. The readings scatter by about
+/// 1 ms. A cup that the margin's lost speed puts out of reach is thrown at
+/// with none.
 pub const MARGIN: f64 = 0.002;
 
 /// What the brain believes about its hand's let-go: one lateness estimate
@@ -181,10 +182,7 @@ pub fn late_let_go(
         })
         .min_by(|a, b| a.2.total_cmp(&b.2))?;
     let last = line.len() - 2;
-    log::debug!(
-        "let-go reading: segment {segment} along {along:.3} off {:.4} m/s",
-        off
-    );
+    log::debug!("let-go reading: segment {segment} along {along:.3} off {off:.4} m/s");
     if off > UNEXPLAINED || (segment == 0 && along == 0.0 && !floored) || (segment == last && along == 1.0) {
         return None;
     }
