@@ -3,9 +3,10 @@
 
     benches/row_figures.py benches/results/a0bbba2-seed-seed-model.jsonl.gz
 
-Reads game lines (plain or gzipped JSON lines; a later line of the same
-index wins) and prints: throws to clear, the hit rate from the fourth throw
-with its 95 % Wilson interval, hits by throw index, the landing along the
+Reads game lines (plain or gzipped JSON lines; the first line of an index
+counts, as in `summarize`) and prints: the hit rate from the fourth throw
+with its 95 % Wilson interval (`summarize` gives it by throw index only,
+with the throws to clear), the landing along the
 throw (from the robot's base through the target's true rim centre), every
 miss from the fourth throw, how far the let-go reading and the landing
 seen were from the world's, and the pick-to-release cycle. Analysis of
@@ -57,23 +58,16 @@ def main(paths):
     games = {}
     for p in paths:
         for g in lines(p):
-            games[g["index"]] = g
+            games.setdefault(g["index"], g)
     ok = [games[i] for i in sorted(games) if not games[i].get("error")]
     failed = len(games) - len(ok)
     cleared = [g["throws_to_clear"] for g in ok if g["cleared"]]
-    print(f"games {len(games)}, failed {failed}, cleared {len(cleared)}")
-    if cleared:
-        print(f"throws to clear: median {st.median(cleared)}, 90th pct "
-              f"{quantile(cleared, 0.9)}, slowest {max(cleared)}")
+    slowest = max(cleared, default="—")
+    print(f"games {len(games)}, failed {failed}, cleared {len(cleared)}, the slowest in {slowest}")
     k = n = 0
-    by_index, along, misses = {}, [], []
+    along, misses = [], []
     for g in ok:
-        for i, t in enumerate(g["throw_log"]):
-            b = by_index.setdefault(i, [0, 0])
-            b[0] += hit(t)
-            b[1] += 1
-            if i < 3:
-                continue
+        for i, t in enumerate(g["throw_log"][3:], start=3):
             n += 1
             k += hit(t)
             a = along_across(t) if t.get("landing") and t.get("target_rim") else None
@@ -83,7 +77,6 @@ def main(paths):
                 misses.append((g["index"], i + 1, t.get("target_cup"), t.get("swing"), a))
     lo, hi = wilson(k, n)
     print(f"from the fourth throw: {k}/{n} = {100 * k / max(n, 1):.1f} % ({lo:.1f}-{hi:.1f})")
-    print("by throw index:", ", ".join(f"{h}/{m}" for _, (h, m) in sorted(by_index.items())))
     if along:
         print(f"along the throw from the fourth: mean {100 * st.mean(along):+.2f} cm, "
               f"sd {100 * st.pstdev(along):.2f} cm")
