@@ -4,12 +4,11 @@
     benches/row_figures.py benches/results/a0bbba2-seed-seed-model.jsonl.gz
 
 Reads game lines (plain or gzipped JSON lines; the first line of an index
-counts, as in `summarize`) and prints: the hit rate from the fourth throw
-with its 95 % Wilson interval (`summarize` gives it by throw index only,
-with the throws to clear), the landing along the
-throw (from the robot's base through the target's true rim centre), every
-miss from the fourth throw, how far the let-go reading and the landing
-seen were from the world's, and the pick-to-release cycle. Analysis of
+counts, as in `summarize`, which gives the hit rates and the throws to
+clear) and prints: the landing along the throw (from the robot's base
+through the target's true rim centre), every miss from the fourth throw,
+how far the let-go reading and the landing seen were from the world's,
+and the pick-to-release cycle. Analysis of
 recorded results only: nothing here runs the simulation.
 """
 import gzip
@@ -25,16 +24,6 @@ def lines(path):
         for line in f:
             if line.strip():
                 yield json.loads(line)
-
-
-def wilson(k, n, z=1.96):
-    if n == 0:
-        return (0.0, 0.0)
-    p = k / n
-    d = 1 + z * z / n
-    c = p + z * z / (2 * n)
-    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
-    return (100 * (c - h) / d, 100 * (c + h) / d)
 
 
 def quantile(xs, q):
@@ -64,19 +53,14 @@ def main(paths):
     cleared = [g["throws_to_clear"] for g in ok if g["cleared"]]
     slowest = max(cleared, default="—")
     print(f"games {len(games)}, failed {failed}, cleared {len(cleared)}, the slowest in {slowest}")
-    k = n = 0
     along, misses = [], []
     for g in ok:
         for i, t in enumerate(g["throw_log"][3:], start=3):
-            n += 1
-            k += hit(t)
             a = along_across(t) if t.get("landing") and t.get("target_rim") else None
             if a:
                 along.append(a[0])
             if not hit(t):
                 misses.append((g["index"], i + 1, t.get("target_cup"), t.get("swing"), a))
-    lo, hi = wilson(k, n)
-    print(f"from the fourth throw: {k}/{n} = {100 * k / max(n, 1):.1f} % ({lo:.1f}-{hi:.1f})")
     if along:
         print(f"along the throw from the fourth: mean {100 * st.mean(along):+.2f} cm, "
               f"sd {100 * st.pstdev(along):.2f} cm")

@@ -111,6 +111,40 @@ pub struct GameSummary {
     pub hits: usize,
     pub hit_rate: f64,
     pub by_throw_index: Vec<ThrowIndexRate>,
+    /// Hits of every game's throws from the fourth on, pooled: the figure
+    /// issue 10's floor (97 %) is set on, once the brain has seen a few of
+    /// its own landings. The first three stay in `by_throw_index`.
+    pub from_fourth: ThrowsFromRate,
+}
+
+/// Throw index from which `GameSummary::from_fourth` pools the throws.
+pub const FROM_THROW: usize = 4;
+
+/// Hits of the throws with index `from_throw` and later, pooled over games.
+#[derive(Debug, Clone, Serialize)]
+pub struct ThrowsFromRate {
+    pub from_throw: usize,
+    pub throws: usize,
+    pub hits: usize,
+    pub hit_rate: f64,
+    pub wilson_lo: f64,
+    pub wilson_hi: f64,
+}
+
+impl ThrowsFromRate {
+    fn of(by_index: &[ThrowIndexRate], from_throw: usize) -> ThrowsFromRate {
+        let later = by_index.iter().filter(|r| r.throw >= from_throw);
+        let (throws, hits) = later.fold((0, 0), |(t, h), r| (t + r.throws, h + r.hits));
+        let (lo, hi) = wilson(hits, throws);
+        ThrowsFromRate {
+            from_throw,
+            throws,
+            hits,
+            hit_rate: hits as f64 / throws.max(1) as f64,
+            wilson_lo: lo,
+            wilson_hi: hi,
+        }
+    }
 }
 
 impl GameSummary {
@@ -131,7 +165,7 @@ impl GameSummary {
             histogram[*n] += 1;
         }
         let longest = reports.iter().map(|r| r.throw_log.len()).max().unwrap_or(0);
-        let by_throw_index = (0..longest)
+        let by_throw_index: Vec<ThrowIndexRate> = (0..longest)
             .map(|i| {
                 let at: Vec<bool> = reports
                     .iter()
@@ -163,6 +197,7 @@ impl GameSummary {
             throws,
             hits,
             hit_rate: hits as f64 / throws.max(1) as f64,
+            from_fourth: ThrowsFromRate::of(&by_throw_index, FROM_THROW),
             by_throw_index,
         }
     }
@@ -180,6 +215,16 @@ impl GameSummary {
             self.throws,
             100.0 * self.hit_rate
         );
+        let r = &self.from_fourth;
+        s.push_str(&format!(
+            "  from throw {}: {}/{} {:.1} % ({:.1}–{:.1})\n",
+            r.from_throw,
+            r.hits,
+            r.throws,
+            100.0 * r.hit_rate,
+            100.0 * r.wilson_lo,
+            100.0 * r.wilson_hi
+        ));
         for r in &self.by_throw_index {
             s.push_str(&format!(
                 "  throw {:>2}: {:>4}/{:<4} {:5.1} % ({:.1}–{:.1})\n",
@@ -281,6 +326,12 @@ mod tests {
         let first = &s.by_throw_index[0];
         assert_eq!((first.throws, first.hits), (3, 1));
         assert_eq!(s.by_throw_index[7].throws, 1);
+        // From the fourth throw: game 1's throws 4–8 (4 of 5 hit) and game
+        // 0's throws 4–6 (3 of 3); game 2 has only three throws.
+        let later = &s.from_fourth;
+        assert_eq!((later.from_throw, later.throws, later.hits), (4, 8, 7));
+        assert!(later.wilson_lo < 7.0 / 8.0 && 7.0 / 8.0 < later.wilson_hi);
+        assert!(s.to_text().contains("from throw 4: 7/8 87.5 %"));
         // Written and read back as JSON lines; told apart from episodes.
         let text = serde_json::to_string(&lines[1]).unwrap();
         assert!(is_game_line(&text));

@@ -73,25 +73,27 @@ fn summary_table(groups: &[&Group], stats: &[Stats]) -> String {
     let mut s = String::from(
         "<table><tr><th>planner</th><th>games</th><th>failed</th><th>cleared</th>\
          <th>throws to clear<br>median, 90th pct</th><th>throws hit (game)</th>\
-         <th>episodes</th><th>first throws hit (episodes)</th></tr>",
+         <th>from the fourth throw (game)</th><th>episodes</th><th>first throws hit (episodes)</th></tr>",
     );
     for (g, st) in groups.iter().zip(stats) {
         let name = planner_name(g.planner);
-        let (failed, cleared, q) =
+        let (failed, cleared, q, later) =
             st.games
                 .as_ref()
-                .map_or(("—".into(), "—".into(), "—".into()), |gs| {
+                .map_or(("—".into(), "—".into(), "—".into(), "—".into()), |gs| {
                     let f = |q: Option<f64>| q.map_or("—".to_owned(), |v| format!("{v}"));
+                    let later = &gs.from_fourth;
                     (
                         gs.failed.to_string(),
                         gs.cleared.to_string(),
                         format!("{}, {}", f(gs.throws_to_clear_median), f(gs.throws_to_clear_p90)),
+                        Rate::of(later.hits, later.throws).text(),
                     )
                 });
         let _ = write!(
             s,
             "<tr id=\"{}-{name}\"><td class=\"planner\">{name} planner</td><td>{}</td><td>{failed}</td><td>{cleared}</td>\
-             <td>{q}</td><td class=\"game-rate\">{}</td><td>{}</td><td class=\"episode-rate\">{}</td></tr>",
+             <td>{q}</td><td class=\"game-rate\">{}</td><td class=\"from-fourth\">{later}</td><td>{}</td><td class=\"episode-rate\">{}</td></tr>",
             anchor(g.setup),
             g.games.len(),
             st.game_rate.text(),
