@@ -167,8 +167,14 @@ fn a_report_stands_alone_and_writes_the_rates_of_its_lines() {
     assert!(seed.contains(&rate(0, 6)), "{seed}");
     // From the fourth throw: model 3/3 and 4/5 (a throw into the wrong cup
     // is still a ball in a cup); seed 0/2.
-    assert!(model.contains(&format!("\"from-fourth\">{}", rate(7, 8))), "{model}");
-    assert!(seed.contains(&format!("\"from-fourth\">{}", rate(0, 2))), "{seed}");
+    assert!(
+        model.contains(&format!("\"from-fourth\">{}", rate(7, 8))),
+        "{model}"
+    );
+    assert!(
+        seed.contains(&format!("\"from-fourth\">{}", rate(0, 2))),
+        "{seed}"
+    );
     // Model: both cleared, in 6 and 8 (median 6, 90th percentile 8); seed:
     // one game failed.
     assert!(model.contains("<td>6, 8</td>"), "{model}");
