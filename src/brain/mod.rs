@@ -142,6 +142,42 @@ pub const LOOK_SETTLE: f64 = 0.02;
 /// settles, a hit cup is taken away, the ball boy brings the ball back.
 pub const BALL_BOY_WAIT: f64 = 2.5;
 
+/// Looks in a row that find no ball to pick (each followed by a second's
+/// wait) before a game gives up with the pick's error.
+const LOOKS_WITHOUT_BALL: usize = 5;
+
+/// The cup a game throws at next: its index and rim as seen, and the plan.
+struct Chosen {
+    target: usize,
+    rim: Vector3<f64>,
+    plan: ThrowPlan,
+}
+
+/// Notes the rack as seen before a throw: a re-rack (logged; no cup of the
+/// new names has been missed yet), and whether the last throw's cup still
+/// stands (`missed_at`: the throws in a row at each cup that left it).
+fn note_view(view: &RackView, log: &mut BrainLog, missed_at: &mut Vec<usize>) {
+    if view.renamed {
+        log::info!("the rack changed: {} cups, named afresh", view.rims.len());
+        log.reracks_seen.push(game::RerackSeen {
+            after_throws: log.throws.len(),
+            rims: view.rims.iter().map(|r| (*r).into()).collect(),
+        });
+        missed_at.clear();
+    }
+    missed_at.resize(view.rims.len(), 0);
+    if let Some(last) = log.throws.last().map(|t| t.target)
+        && !view.renamed
+        && last < view.rims.len()
+    {
+        missed_at[last] = if view.present[last] {
+            missed_at[last] + 1
+        } else {
+            0
+        };
+    }
+}
+
 /// The beer-pong player: calibrates its camera, finds the cups and the
 /// balls, picks the nearest ball and throws it with planner `T`.
 pub struct Player<T: ThrowPlanner> {
@@ -344,104 +380,156 @@ impl<T: ThrowPlanner> Player<T> {
         let k = &self.knowledge;
         let track = TRACK_RADIUS_RIMS * k.cup.rim_radius;
         let mut rack = RackMemory::told(k.rack.clone(), track, RACK_SEARCH_RADIUS);
-        let mut misses_in_a_row = 0;
+        let mut looks_without_ball = 0;
         // Throws in a row at each cup that left it standing.
         let mut missed_at: Vec<usize> = Vec::new();
         while log.throws.len() < max_throws {
             let (frame, view) = self.look_at_rack(runner, &camera, &mut rack, first.take())?;
-            if view.renamed {
-                log::info!("the rack changed: {} cups, named afresh", view.rims.len());
-                log.reracks_seen.push(game::RerackSeen {
-                    after_throws: log.throws.len(),
-                    rims: view.rims.iter().map(|r| (*r).into()).collect(),
-                });
-                // The names are new: no cup has been missed yet.
-                missed_at.clear();
-            }
-            let (cups, left) = (view.rims, view.present);
-            missed_at.resize(cups.len(), 0);
-            if let Some(last) = log.throws.last().map(|t| t.target)
-                && !view.renamed
-                && last < cups.len()
-            {
-                missed_at[last] = if left[last] { missed_at[last] + 1 } else { 0 };
-            }
+            note_view(&view, log, &mut missed_at);
             let called = calls.get(log.throws.len());
-            let ranked = match called {
-                Some(text) => vec![self.called_cup(text, &cups, &left)?],
-                None => {
-                    let ranked = game::rank_targets(&cups, &left, self.knowledge.cup.rim_radius);
-                    game::defer_stuck(&ranked, &missed_at)
-                }
-            };
+            let ranked = self.targets(called.map(String::as_str), &view, &missed_at)?;
             if ranked.is_empty() {
                 log.cleared = true;
                 break;
             }
-            let mut belief = match self.pick_from(runner, &frame, cups.clone(), log) {
-                Err(crate::Error::NoBallDetected | crate::Error::NoBallInReach { .. })
-                    if misses_in_a_row < 5 =>
-                {
-                    misses_in_a_row += 1;
-                    runner.enter(Phase::Wait);
-                    runner.wait(1.0)?;
-                    continue;
-                }
-                other => other?,
-            };
-            misses_in_a_row = 0;
+            let picked =
+                self.pick_or_wait(runner, &frame, view.rims.clone(), log, &mut looks_without_ball)?;
+            let Some(mut belief) = picked else { continue };
             belief.let_go_late = log.let_go.lateness();
-            // The best target it can reach: what it learned may put a back
-            // cup beyond the limits.
-            let mut chosen = None;
-            for &target in &ranked {
-                match self.plan_aimed(runner, target, &cups[target], &mut belief, &log.residual) {
-                    Ok(plan) => {
-                        chosen = Some((target, plan));
-                        break;
-                    }
-                    Err(crate::Error::OutOfReach { .. }) if called.is_none() => continue,
-                    Err(e) => return Err(e),
-                }
-            }
-            let Some((target, plan)) = chosen else {
+            let residual = &log.residual;
+            let reach = self.first_in_reach(
+                runner,
+                &ranked,
+                &view.rims,
+                &mut belief,
+                residual,
+                called.is_some(),
+            )?;
+            let Some(chosen) = reach else {
                 log::info!("no cup left within reach");
                 break;
             };
-            // Where it aimed: past the rim (its residual's correction and the
-            // cup's clean window, `capture`), which is what it learns against.
-            let (rim, aimed, swing) = (cups[target], plan.aim_point, plan.kind);
-            self.execute(runner, plan, &belief, log)?;
-            let t = log.release_time.unwrap_or(f64::NAN);
-            let planned = log.throw.as_ref().map(|p| planned_start(p, &belief));
-            let watched = match planned {
-                Some((planned, let_go)) => {
-                    let flight = &self.knowledge.flight;
-                    let path = &log.planned_path;
-                    observe::watch_landing(runner, &camera, flight, &planned, path, t + let_go, aimed.z)?
-                        .map(|w| (w, let_go))
-                }
-                None => None,
-            };
-            let watched = watched.map(|w| self.learn_from(&camera, w, &aimed, swing, &belief, log));
-            log.throws.push(game::ThrowRecord {
-                target,
-                rim: rim.into(),
-                aimed: aimed.into(),
-                observed: watched.map(|w| w.0),
-                seen: watched.map(|w| w.1),
-                release_time: t,
-                swing,
-            });
-            // The ball settles, the cup (if hit) is taken away, the ball
-            // boy brings the ball back; the arm parks meanwhile.
-            let waited_from = runner.sense().time;
-            self.park(runner)?;
-            runner.enter(Phase::Wait);
-            let parked_in = runner.sense().time - waited_from;
-            runner.wait((BALL_BOY_WAIT - parked_in).max(0.0))?;
+            self.throw_and_watch(runner, &camera, chosen, &belief, log)?;
+            self.await_ball_boy(runner)?;
         }
         Ok(())
+    }
+
+    /// The cups to aim at, best first: the one `called` names, else the
+    /// strategy's ranking ([`game::rank_targets`]) with the cups missed
+    /// again and again put back ([`game::defer_stuck`]). Empty: none left.
+    fn targets(&self, called: Option<&str>, view: &RackView, missed_at: &[usize]) -> Result<Vec<usize>> {
+        let (cups, left) = (&view.rims, &view.present);
+        Ok(match called {
+            Some(text) => vec![self.called_cup(text, cups, left)?],
+            None => {
+                let ranked = game::rank_targets(cups, left, self.knowledge.cup.rim_radius);
+                game::defer_stuck(&ranked, missed_at)
+            }
+        })
+    }
+
+    /// Picks a ball seen in `frame`; `None` once it has waited a second
+    /// because none is seen or within reach (the ball boy may not have put
+    /// it back yet), for at most [`LOOKS_WITHOUT_BALL`] looks in a row.
+    fn pick_or_wait(
+        &mut self,
+        runner: &mut Runner,
+        frame: &CameraFrame,
+        cups: Vec<Vector3<f64>>,
+        log: &mut BrainLog,
+        looks_without_ball: &mut usize,
+    ) -> Result<Option<Belief>> {
+        match self.pick_from(runner, frame, cups, log) {
+            Err(crate::Error::NoBallDetected | crate::Error::NoBallInReach { .. })
+                if *looks_without_ball < LOOKS_WITHOUT_BALL =>
+            {
+                *looks_without_ball += 1;
+                runner.enter(Phase::Wait);
+                runner.wait(1.0)?;
+                Ok(None)
+            }
+            other => {
+                let belief = other?;
+                *looks_without_ball = 0;
+                Ok(Some(belief))
+            }
+        }
+    }
+
+    /// The first of `ranked` it can reach, with its plan: what it learned
+    /// may put a back cup beyond the limits. A `called` cup out of reach is
+    /// an error, not a reason to throw at another.
+    fn first_in_reach(
+        &mut self,
+        runner: &mut Runner,
+        ranked: &[usize],
+        cups: &[Vector3<f64>],
+        belief: &mut Belief,
+        residuals: &game::Residuals,
+        called: bool,
+    ) -> Result<Option<Chosen>> {
+        for &target in ranked {
+            match self.plan_aimed(runner, target, &cups[target], belief, residuals) {
+                Ok(plan) => {
+                    let rim = cups[target];
+                    return Ok(Some(Chosen { target, rim, plan }));
+                }
+                Err(crate::Error::OutOfReach { .. }) if !called => continue,
+                Err(e) => return Err(e),
+            }
+        }
+        Ok(None)
+    }
+
+    /// Throws the chosen plan, watches where the ball went, learns from it
+    /// and records the throw. Where it aimed is past the rim (its
+    /// residual's correction and the cup's clean window, `capture`), and
+    /// that is what it learns against.
+    fn throw_and_watch(
+        &mut self,
+        runner: &mut Runner,
+        camera: &PinholeCamera,
+        chosen: Chosen,
+        belief: &Belief,
+        log: &mut BrainLog,
+    ) -> Result<()> {
+        let Chosen { target, rim, plan } = chosen;
+        let (aimed, swing) = (plan.aim_point, plan.kind);
+        self.execute(runner, plan, belief, log)?;
+        let t = log.release_time.unwrap_or(f64::NAN);
+        let planned = log.throw.as_ref().map(|p| planned_start(p, belief));
+        let watched = match planned {
+            Some((planned, let_go)) => {
+                let flight = &self.knowledge.flight;
+                let path = &log.planned_path;
+                observe::watch_landing(runner, camera, flight, &planned, path, t + let_go, aimed.z)?
+                    .map(|w| (w, let_go))
+            }
+            None => None,
+        };
+        let watched = watched.map(|w| self.learn_from(camera, w, &aimed, swing, belief, log));
+        log.throws.push(game::ThrowRecord {
+            target,
+            rim: rim.into(),
+            aimed: aimed.into(),
+            observed: watched.map(|w| w.0),
+            seen: watched.map(|w| w.1),
+            release_time: t,
+            swing,
+        });
+        Ok(())
+    }
+
+    /// While the ball settles, the cup (if hit) is taken away and the ball
+    /// boy brings the ball back: the arm parks, then waits out the rest of
+    /// [`BALL_BOY_WAIT`].
+    fn await_ball_boy(&self, runner: &mut Runner) -> Result<()> {
+        let waited_from = runner.sense().time;
+        self.park(runner)?;
+        runner.enter(Phase::Wait);
+        let parked_in = runner.sense().time - waited_from;
+        runner.wait((BALL_BOY_WAIT - parked_in).max(0.0))
     }
 
     /// Plans a throw at `target` (its rim seen at `rim`), aimed where what
