@@ -2,6 +2,9 @@
 //! closed around it (the `grasp` weld switches on), and lets go a latency
 //! after they are commanded open (the weld switches off). The robot only
 //! commands finger angles; nothing it can call names a ball to hold or drop.
+//! The weld's changes are logged (`RUST_LOG=beerpong::plant=debug`; `trace`
+//! adds each step the closed fingers hold nothing) by every scene that runs
+//! this, the brain's twin's too.
 
 use crate::error::Result;
 use crate::plant::Scene;
@@ -62,13 +65,17 @@ impl Gripper {
             None => {
                 scene.gripper.opening_for = None;
                 if enclosing && !opening {
-                    scene.grasp_ball_at_grip(tolerance)?;
+                    let held = scene.grasp_ball_at_grip(tolerance)?;
+                    if let Some(i) = held {
+                        log::debug!("the closed hand holds ball {i} (weld on)");
+                    }
                 }
             }
             Some(i) if opening => {
                 let ticks = scene.gripper.opening_for.map_or(1, |n| n + 1);
                 scene.gripper.opening_for = Some(ticks);
                 if ticks >= latency_ticks {
+                    log::debug!("the opening hand lets ball {i} go (weld off)");
                     scene.release_ball(i)?;
                     scene.gripper.opening_for = None;
                 }

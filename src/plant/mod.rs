@@ -315,7 +315,14 @@ impl Scene {
                 self.attach_ball(i)?;
                 Ok(Some(i))
             }
-            _ => Ok(None),
+            Some((i, d)) => {
+                log::trace!(
+                    "the closed fingers hold nothing: the nearest ball, {i}, is {:.1} mm from the grip",
+                    1e3 * d
+                );
+                Ok(None)
+            }
+            None => Ok(None),
         }
     }
 
