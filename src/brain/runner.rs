@@ -266,6 +266,12 @@ impl<'a> Runner<'a> {
             blend.second.duration,
             blend.first.duration - blend.second_starts
         );
+        log::trace!(
+            "blend from {:.3?} through {:.3?} to {:.3?}",
+            blend.first.start,
+            blend.first.goal,
+            blend.second.goal
+        );
         let steps = (blend.duration() / dt).round() as usize;
         self.track(1..=turn, |t| blend.sample(t))?;
         self.enter(then);
