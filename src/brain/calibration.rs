@@ -17,10 +17,10 @@
 //! camera to be placed in the hand first, so the calibration comes before
 //! anything else the camera is used for.
 
-use crate::brain::clearance;
-use crate::brain::kinematics::{self, IkOptions, Joints};
+use crate::brain::kinematics::{self, Joints};
 use crate::brain::knowledge::Knowledge;
 use crate::brain::runner::{FINGERS_OPEN, Runner};
+use crate::brain::tour::{self, TourSpec};
 use crate::brain::vision::{DetectorConfig, PinholeCamera, ball_coloured_blobs};
 use crate::error::{Error, Result};
 use crate::io::Window;
@@ -168,55 +168,29 @@ fn presenting_pose(ball: &Vector3<f64>, ball_in_ee: &Vector3<f64>, camera: &Vect
     )
 }
 
-/// Joint angles for `pose` that keep the arm `clearance` above the table,
-/// there and on the way from `start`, nearest `start`: the IK is started
-/// from `start` and from copies of it spread over the joint ranges (the
-/// arm reaches most poses elbow up and elbow down, and only one of them
-/// may keep the elbow off the table).
-fn clear_solution(pose: &Isometry3<f64>, start: &Joints, table_z: f64, clearance: f64) -> Option<Joints> {
-    let opts = IkOptions {
-        restarts: 0,
-        ..IkOptions::default()
-    };
-    let seeds = (0..24).map(|k| -> Joints {
-        std::array::from_fn(|i| {
-            let h = crate::mujoco::halton(k, [2, 3, 5, 7, 11, 13][i]);
-            start[i]
-                + if k == 0 {
-                    0.0
-                } else {
-                    (2.0 * h - 1.0) * std::f64::consts::PI
-                }
-        })
-    });
-    seeds
-        .filter_map(|seed| kinematics::inverse(pose, &seed, &opts).ok())
-        .map(|q| -> Joints { std::array::from_fn(|i| start[i] + kinematics::wrap(q[i] - start[i])) })
-        .filter(|q| q.iter().all(|a| a.abs() <= kinematics::JOINT_LIMIT))
-        .filter(|q| clearance::move_is_clear(start, q, table_z, clearance))
-        .min_by(|a, b| distance(a, start).total_cmp(&distance(b, start)))
-}
-
-fn distance(a: &Joints, b: &Joints) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum()
-}
-
 /// The poses that show the marker to the nominal camera at each of
 /// `cfg.ball_targets` that the arm can reach from `start` and keep clear
-/// of the table, in the order it goes through them.
+/// of the table, in the order it goes through them: the quickest such
+/// tour that ends at the parking pose ([`tour::quickest`]).
 pub fn tour(knowledge: &Knowledge, cfg: &CalibrationConfig, start: Joints) -> Vec<Joints> {
     let (w, h) = cfg.image_size;
     let camera = nominal_camera(knowledge.layout.table, w, h).position;
-    let mut at = start;
-    let mut poses = Vec::new();
-    for target in &cfg.ball_targets {
-        let pose = presenting_pose(target, &knowledge.marker_in_ee, &camera);
-        if let Some(q) = clear_solution(&pose, &at, knowledge.table_top_z, cfg.clearance) {
-            poses.push(q);
-            at = q;
-        }
-    }
-    poses
+    let table_z = knowledge.table_top_z;
+    let candidates: Vec<Vec<Joints>> = cfg
+        .ball_targets
+        .iter()
+        .map(|target| {
+            let pose = presenting_pose(target, &knowledge.marker_in_ee, &camera);
+            tour::clear_solutions(&pose, table_z, cfg.clearance)
+        })
+        .collect();
+    let spec = TourSpec {
+        table_z,
+        clearance: cfg.clearance,
+        limits: &knowledge.limits,
+        speed_fraction: cfg.speed_fraction,
+    };
+    tour::quickest(start, &candidates, &spec)
 }
 
 /// Shows the hand's marker to the camera at each of `cfg.ball_targets`,
@@ -377,30 +351,50 @@ pub fn solve(obs: &[Sighting], radius: f64, initial: &PinholeCamera) -> (Pinhole
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::brain::clearance;
     use crate::brain::knowledge::PARK_POSE;
 
-    /// The calibration's tour from the upright pose the arm starts in, as
-    /// planned: every move, and the move to park after it, keeps the arm
-    /// clear of the balls.
+    /// The calibration's tour on either table, from the upright pose the
+    /// arm starts in and from one turned well round: every pose shows the marker
+    /// where planned, every move and the move to park after it keeps the
+    /// arm clear of the balls, and the tour ends within half a turn of the
+    /// parking pose at every joint.
     #[test]
-    fn the_calibration_tour_keeps_the_arm_off_the_table() {
+    fn the_calibration_tour_keeps_the_arm_off_the_table_and_near_the_pick() {
         let cfg = CalibrationConfig::default();
-        let grip = kinematics::grip_in_ee();
         let h = std::f64::consts::FRAC_PI_2;
-        let mut at = [0.0, -h, 0.0, -h, 0.0, 0.0];
-        let mut reached = 0;
-        for target in &cfg.ball_targets {
-            let pose = presenting_pose(target, &grip, &Vector3::from(Table::Seed.overhead_camera()));
-            if let Some(q) = clear_solution(&pose, &at, 0.0, cfg.clearance) {
-                assert!(clearance::lowest_point(&q, 0.0) >= cfg.clearance);
-                let ee = kinematics::forward(&q) * Point3::from(grip);
-                assert!((ee.coords - target).norm() < 1e-6);
-                at = q;
-                reached += 1;
+        let upright = [0.0, -h, 0.0, -h, 0.0, 0.0];
+        // The upright pose with the base a turn and more around: a start
+        // from which the nearest-the-last tour ended a turn from the pick.
+        let wandered = [2.5, -h, 0.0, -h, 0.0, 2.5];
+        for table in [crate::layout::Table::Seed, crate::layout::Table::Regulation] {
+            let layout = crate::layout::Layout::new(table, crate::layout::Rack::Ten);
+            let k = Knowledge::for_layout(crate::plant::BallKind::Seed, layout).unwrap();
+            let camera = Vector3::from(table.overhead_camera());
+            for start in [upright, wandered] {
+                let poses = tour(&k, &cfg, start);
+                assert!(poses.len() > cfg.min_poses, "only {} poses", poses.len());
+                let mut at = start;
+                for q in &poses {
+                    assert!(clearance::move_is_clear(&at, q, k.table_top_z, cfg.clearance));
+                    let ee = kinematics::forward(q) * Point3::from(k.marker_in_ee);
+                    let shown = cfg.ball_targets.iter().any(|t| {
+                        let pose = presenting_pose(t, &k.marker_in_ee, &camera);
+                        (ee.coords - t).norm() < 1e-6
+                            && (kinematics::forward(q).rotation.angle_to(&pose.rotation)) < 1e-6
+                    });
+                    assert!(shown, "{q:?} shows no target");
+                    at = *q;
+                }
+                assert!(clearance::move_is_clear(
+                    &at,
+                    &PARK_POSE,
+                    k.table_top_z,
+                    cfg.clearance
+                ));
+                let off = (0..6).map(|i| (at[i] - PARK_POSE[i]).abs()).fold(0.0, f64::max);
+                assert!(off <= std::f64::consts::PI, "{table:?}: the tour ends at {at:?}");
             }
         }
-        assert!(reached > cfg.min_poses, "only {reached} poses reachable");
-        eprintln!("{reached} of {} poses", cfg.ball_targets.len());
-        assert!(clearance::move_is_clear(&at, &PARK_POSE, 0.0, cfg.clearance));
     }
 }

@@ -25,6 +25,7 @@ pub mod rollout;
 pub mod runner;
 pub mod throw;
 pub mod timeline;
+pub mod tour;
 pub mod twin;
 pub mod vision;
 

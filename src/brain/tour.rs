@@ -1,0 +1,183 @@
+//! The calibration's tour: at each place the hand shows its marker, which
+//! of the arm's joint solutions it stands in, chosen for the quickest tour
+//! from where the arm is, through the places in their order, to the
+//! parking pose, where the pick's reaches start. (Chosen one at a time,
+//! each nearest the last, a tour could wander into another branch and end
+//! a whole turn of joints 1 and 6 from the pick's: the first reach of a
+//! regulation-table game then took 2.4 s to unwind it.)
+
+use crate::brain::clearance;
+use crate::brain::control::Trajectory;
+use crate::brain::kinematics::{self, IkOptions, Joints};
+use crate::brain::knowledge::PARK_POSE;
+use crate::brain::limits::Limits;
+use nalgebra::Isometry3;
+
+/// What a place left out costs (s): more than any tour's moves, so that a
+/// place is left out only where no clear way leads through it.
+const SKIP_COST: f64 = 100.0;
+
+/// A tour may pass over at most this many places in a row.
+const MAX_SKIPPED: usize = 2;
+
+/// The least cost of a tour that ends at a candidate, and the place and
+/// candidate before it (`None`: it came from the start).
+type Best = (f64, Option<(usize, usize)>);
+
+/// How the tour moves: its clearance over the table and its speed.
+#[derive(Debug, Clone, Copy)]
+pub struct TourSpec<'a> {
+    pub table_z: f64,
+    /// Height (m) the arm keeps over the table, in and between the poses.
+    pub clearance: f64,
+    pub limits: &'a Limits,
+    /// The share of the limits the moves use.
+    pub speed_fraction: f64,
+}
+
+/// The joint solutions for `pose` that keep the arm `clearance` over the
+/// table, each within half a turn of the parking pose at every joint (the
+/// pick's branch): the IK is started from the parking pose and from copies
+/// of it spread over the joint ranges (most poses are reached elbow up and
+/// elbow down, wrist flipped or not).
+pub fn clear_solutions(pose: &Isometry3<f64>, table_z: f64, clearance: f64) -> Vec<Joints> {
+    let opts = IkOptions {
+        restarts: 0,
+        ..IkOptions::default()
+    };
+    let seeds = (0..24).map(|k| -> Joints {
+        std::array::from_fn(|i| {
+            let h = crate::mujoco::halton(k, [2, 3, 5, 7, 11, 13][i]);
+            let spread = if k == 0 { 0.0 } else { 2.0 * h - 1.0 };
+            PARK_POSE[i] + spread * std::f64::consts::PI
+        })
+    });
+    let mut found: Vec<Joints> = Vec::new();
+    for q in seeds.filter_map(|seed| kinematics::inverse(pose, &seed, &opts).ok()) {
+        let q: Joints = std::array::from_fn(|i| PARK_POSE[i] + kinematics::wrap(q[i] - PARK_POSE[i]));
+        let new = found.iter().all(|f| max_difference(f, &q) > 1e-3);
+        if new && clearance::lowest_point(&q, table_z) >= clearance {
+            found.push(q);
+        }
+    }
+    found
+}
+
+fn max_difference(a: &Joints, b: &Joints) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+/// The quickest tour from `start` through one of `candidates[p]` at each
+/// place `p`, in order, to the parking pose, every move clear of the table:
+/// the poses it stands in. A place with no candidate, or none that a clear
+/// move reaches, is left out.
+pub fn quickest(start: Joints, candidates: &[Vec<Joints>], spec: &TourSpec) -> Vec<Joints> {
+    let n = candidates.len();
+    // best[p][c]: the quickest tour that ends standing in candidates[p][c].
+    let mut best: Vec<Vec<Best>> = Vec::with_capacity(n);
+    for (p, here) in candidates.iter().enumerate() {
+        let row = here
+            .iter()
+            .map(|q| {
+                let mut from_start = (move_cost(&start, q, spec) + SKIP_COST * p as f64, None);
+                for back in p.saturating_sub(MAX_SKIPPED + 1)..p {
+                    for (c, (cost, _)) in best[back].iter().enumerate() {
+                        let skipped = (p - back - 1) as f64;
+                        let via = cost + move_cost(&candidates[back][c], q, spec) + SKIP_COST * skipped;
+                        if via < from_start.0 {
+                            from_start = (via, Some((back, c)));
+                        }
+                    }
+                }
+                from_start
+            })
+            .collect();
+        best.push(row);
+    }
+    let last = (n.saturating_sub(MAX_SKIPPED + 1)..n)
+        .flat_map(|p| (0..candidates[p].len()).map(move |c| (p, c)))
+        .map(|(p, c)| {
+            let end = best[p][c].0 + move_cost(&candidates[p][c], &PARK_POSE, spec);
+            (end + SKIP_COST * (n - 1 - p) as f64, (p, c))
+        })
+        .filter(|(cost, _)| cost.is_finite())
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    let mut poses = Vec::new();
+    let mut at = last.map(|(_, pc)| pc);
+    while let Some((p, c)) = at {
+        poses.push(candidates[p][c]);
+        at = best[p][c].1;
+    }
+    poses.reverse();
+    poses
+}
+
+/// How long the move from `a` to `b` takes (s); infinite where it would
+/// come closer to the table than the tour's clearance.
+fn move_cost(a: &Joints, b: &Joints, spec: &TourSpec) -> f64 {
+    if !clearance::move_is_clear(a, b, spec.table_z, spec.clearance) {
+        return f64::INFINITY;
+    }
+    Trajectory::fastest(*a, *b, spec.limits, spec.speed_fraction).map_or(f64::INFINITY, |t| t.duration)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn limits() -> Limits {
+        let pi = std::f64::consts::PI;
+        Limits {
+            speed: [pi, pi, pi, 2.0 * pi, 2.0 * pi, 2.0 * pi],
+            accel: [15.0; 6],
+            torque: [56.0, 56.0, 28.0, 12.0, 12.0, 12.0],
+            position: [(-2.0 * pi, 2.0 * pi); 6],
+            finger: (-0.2, 1.5),
+        }
+    }
+
+    /// Joint 1 at `a` (rad), the rest as parked.
+    fn turned(a: f64) -> Joints {
+        let mut q = PARK_POSE;
+        q[0] = a;
+        q
+    }
+
+    /// Nearest the last at each place, the tour would go 0.3, 0.8, 1.6
+    /// and back to 0 (3.2 rad of joint 1); the quickest goes 0.3, -0.6,
+    /// -0.7 and back (2.0 rad), whichever order the candidates come in.
+    #[test]
+    fn the_quickest_tour_counts_the_way_back_to_the_parking_pose() {
+        let lim = limits();
+        let spec = TourSpec {
+            table_z: -10.0,
+            clearance: 0.0,
+            limits: &lim,
+            speed_fraction: 0.9,
+        };
+        let places = [vec![0.3], vec![0.8, -0.6], vec![1.6, -0.7]];
+        let expected: Vec<Joints> = [0.3, -0.6, -0.7].map(turned).to_vec();
+        for reversed in [false, true] {
+            let candidates: Vec<Vec<Joints>> = places
+                .iter()
+                .map(|p| {
+                    let mut c: Vec<Joints> = p.iter().copied().map(turned).collect();
+                    if reversed {
+                        c.reverse();
+                    }
+                    c
+                })
+                .collect();
+            assert_eq!(quickest(PARK_POSE, &candidates, &spec), expected);
+        }
+        // A place with no candidate is left out; one far off the table's
+        // clearance too.
+        let tour = quickest(PARK_POSE, &[vec![turned(0.3)], vec![], vec![turned(-0.7)]], &spec);
+        assert_eq!(tour, vec![turned(0.3), turned(-0.7)]);
+        let high = TourSpec {
+            clearance: 20.0,
+            ..spec
+        };
+        assert!(quickest(PARK_POSE, &[vec![turned(0.3)]], &high).is_empty());
+    }
+}
