@@ -5,7 +5,7 @@
 use beerpong::brain::player;
 use beerpong::brain::throw::Planner;
 use beerpong::harness::game::{self, GameReport};
-use beerpong::layout::{Layout, Table, formation};
+use beerpong::layout::{Layout, Rack, Table, formation};
 use beerpong::plant::{BallKind, Scene};
 use beerpong::world::World;
 use beerpong::world::rerack::Reracks;
@@ -323,4 +323,42 @@ fn a_called_cup_is_thrown_at_and_calling_it_again_once_gone_is_an_error() {
         }
         Err(e) => panic!("{e}"),
     }
+}
+
+/// A thrown ball that comes back off a rim may still roll on the robot's
+/// side when the robot looks, and the ball boy puts it back elsewhere once
+/// it lies still (at a0bbba2, game 76 of the ping-pong row swung an empty
+/// hand so). In this game (ping-pong, realistic world, the row's game 76
+/// seed) the first throw bounces back: the robot sees the balls move
+/// between two looks and looks again, and every throw throws a ball.
+#[test]
+fn a_ball_still_rolling_is_waited_for_and_every_throw_throws_a_ball() {
+    let layout = Layout::new(Table::Seed, Rack::Ten);
+    let spec = WorldSpec::parse("realistic").unwrap();
+    let mut world = World::load_layout(BallKind::Pingpong, layout, spec)
+        .unwrap()
+        .with_camera()
+        .unwrap();
+    let mut brain = player(BallKind::Pingpong, layout, Planner::Model).unwrap();
+    let seed = 2964889177012845576;
+    let r = game::game(
+        &mut world,
+        brain.as_mut(),
+        Planner::Model,
+        seed,
+        2,
+        &Reracks::default(),
+        None,
+    )
+    .unwrap();
+    eprintln!("{}", r.to_text());
+    assert!(
+        r.throw_log.iter().all(|t| t.landing.is_some()),
+        "a throw threw nothing"
+    );
+    // The usual wait after the park, and a look again at least once.
+    let wait =
+        r.throw_log[1].since_last_release_s.as_ref().unwrap().parts[&beerpong::brain::timeline::Phase::Wait];
+    let usual = beerpong::brain::BALL_BOY_WAIT - 0.7;
+    assert!(wait >= usual + beerpong::brain::STILL_GAP, "waited {wait} s");
 }

@@ -147,6 +147,22 @@ pub const BALL_BOY_WAIT: f64 = 2.5;
 /// wait) before a game gives up with the pick's error.
 const LOOKS_WITHOUT_BALL: usize = 5;
 
+/// Before each look after a throw, an image is taken this long (s) before
+/// the look's own, parked: a ball that moved in between (a thrown ball
+/// still rolling back, or put back by the ball boy meanwhile) is not
+/// reached for yet. Longer than the ball boy lets a ball lie still before
+/// putting it back (0.3 s, the game's rules), so that a ball about to be
+/// put back cannot look still in both images.
+pub const STILL_GAP: f64 = 0.5;
+
+/// How far (m) a ball may seem to move between the two images and count as
+/// still: the detector's scatter is under a millimetre.
+pub const STILL_TOLERANCE: f64 = 0.003;
+
+/// While the balls move, it waits [`STILL_GAP`] and looks again, at most
+/// this many times; then it reaches for the ball as seen.
+pub const STILL_LOOKS: usize = 8;
+
 /// The cup a game throws at next: its index and rim as seen, and the plan.
 struct Chosen {
     target: usize,
@@ -381,11 +397,26 @@ impl<T: ThrowPlanner> Player<T> {
         let k = &self.knowledge;
         let track = TRACK_RADIUS_RIMS * k.cup.rim_radius;
         let mut rack = RackMemory::told(k.rack.clone(), track, RACK_SEARCH_RADIUS);
-        let mut looks_without_ball = 0;
+        let (mut looks_without_ball, mut looks_moving) = (0, 0);
         // Throws in a row at each cup that left it standing.
         let mut missed_at: Vec<usize> = Vec::new();
+        // The balls seen a moment before the next look.
+        let mut before: Option<Vec<Vector3<f64>>> = None;
         while log.throws.len() < max_throws {
             let (frame, view) = self.look_at_rack(runner, &camera, &mut rack, first.take())?;
+            let balls = crate::brain::pick::balls_seen(&frame, &self.knowledge, &self.pick);
+            let moving = before
+                .take()
+                .is_some_and(|b| !crate::brain::pick::balls_still(&b, &balls, STILL_TOLERANCE));
+            if moving && looks_moving < STILL_LOOKS {
+                looks_moving += 1;
+                log::info!("a ball moved between two looks: looking again in {STILL_GAP} s");
+                runner.enter(Phase::Wait);
+                runner.wait(STILL_GAP)?;
+                before = Some(balls);
+                continue;
+            }
+            looks_moving = 0;
             note_view(&view, log, &mut missed_at);
             let called = calls.get(log.throws.len());
             let ranked = self.targets(called.map(String::as_str), &view, &missed_at)?;
@@ -411,7 +442,12 @@ impl<T: ThrowPlanner> Player<T> {
                 break;
             };
             self.throw_and_watch(runner, &camera, chosen, &belief, log)?;
-            self.await_ball_boy(runner)?;
+            let early = self.await_ball_boy(runner)?;
+            before = Some(crate::brain::pick::balls_seen(
+                &early.through(&camera),
+                &self.knowledge,
+                &self.pick,
+            ));
         }
         Ok(())
     }
@@ -524,13 +560,21 @@ impl<T: ThrowPlanner> Player<T> {
 
     /// While the ball settles, the cup (if hit) is taken away and the ball
     /// boy brings the ball back: the arm parks, then waits out the rest of
-    /// [`BALL_BOY_WAIT`].
-    fn await_ball_boy(&self, runner: &mut Runner) -> Result<()> {
+    /// [`BALL_BOY_WAIT`]. Returns the image taken [`STILL_GAP`] before the
+    /// wait ends, parked, to tell the next look's balls still or moving.
+    fn await_ball_boy(&self, runner: &mut Runner) -> Result<Snapshot> {
         let waited_from = runner.sense().time;
         self.park(runner)?;
         runner.enter(Phase::Wait);
         let parked_in = runner.sense().time - waited_from;
-        runner.wait((BALL_BOY_WAIT - parked_in).max(0.0))
+        // In whole ticks, so that the two waits add up to the one before.
+        let dt = runner.period();
+        let ticks = |s: f64| (s / dt).round().max(0.0);
+        let (rest, gap) = (ticks(BALL_BOY_WAIT - parked_in), ticks(STILL_GAP));
+        runner.wait((rest - gap).max(0.0) * dt)?;
+        let early = crate::brain::pick::snapshot(runner, self.camera_size)?;
+        runner.wait(rest.min(gap) * dt)?;
+        Ok(early)
     }
 
     /// Plans a throw at `target` (its rim seen at `rim`), aimed where what

@@ -135,15 +135,7 @@ pub fn reach_and_close(
     knowledge: &Knowledge,
     cfg: &PickConfig,
 ) -> Result<(PickPlan, Vec<Vector3<f64>>)> {
-    // The table it was told it stands at: beyond its edges is floor.
-    let table = knowledge.layout.table.spec();
-    let half = 0.5 * table.width;
-    let detector = DetectorConfig {
-        table_top: Some([table.near_end, table.far_end(), -half, half]),
-        ..cfg.detector.clone()
-    };
-    let dets = perception::locate(frame, knowledge.ball, knowledge.table_top_z, &detector);
-    let detected: Vec<Vector3<f64>> = dets.balls.iter().map(|d| Vector3::from(d.position)).collect();
+    let detected = balls_seen(frame, knowledge, cfg);
     let plan = plan_pick(&detected, cfg)?;
     // Act: by the parking pose where the straight way over the ball would
     // take the arm lower than it will be there.
@@ -167,6 +159,28 @@ pub fn reach_and_close(
         .filter(|p| (p - plan.target).norm() > 1e-9)
         .collect();
     Ok((plan, others))
+}
+
+/// The balls seen on the table top in `frame` (beyond the table it was
+/// told it stands at is floor).
+pub fn balls_seen(frame: &CameraFrame, knowledge: &Knowledge, cfg: &PickConfig) -> Vec<Vector3<f64>> {
+    let table = knowledge.layout.table.spec();
+    let half = 0.5 * table.width;
+    let detector = DetectorConfig {
+        table_top: Some([table.near_end, table.far_end(), -half, half]),
+        ..cfg.detector.clone()
+    };
+    let dets = perception::locate(frame, knowledge.ball, knowledge.table_top_z, &detector);
+    dets.balls.iter().map(|d| Vector3::from(d.position)).collect()
+}
+
+/// Whether the balls seen in one look are those seen a moment before,
+/// each within `tolerance` (m) of where it was: none came, went or rolled.
+pub fn balls_still(before: &[Vector3<f64>], now: &[Vector3<f64>], tolerance: f64) -> bool {
+    before.len() == now.len()
+        && now
+            .iter()
+            .all(|b| before.iter().any(|a| (a - b).xy().norm() <= tolerance))
 }
 
 /// The reach from `start` over the ball and down onto it (`plan`): the
@@ -304,6 +318,23 @@ pub fn lift(runner: &mut Runner, plan: &PickPlan, cfg: &PickConfig) -> Result<()
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Still: the same balls, each within the tolerance, in any order.
+    /// Not still: one rolled, one came or went.
+    #[test]
+    fn balls_are_still_when_none_came_went_or_rolled() {
+        let (a, b) = (Vector3::new(0.3, -0.1, 0.78), Vector3::new(0.35, 0.12, 0.78));
+        let nudged = a + Vector3::new(0.002, -0.001, 0.0);
+        assert!(balls_still(&[a, b], &[b, nudged], 0.003));
+        assert!(!balls_still(
+            &[a, b],
+            &[b, a + Vector3::new(0.004, 0.0, 0.0)],
+            0.003
+        ));
+        assert!(!balls_still(&[a, b], &[b], 0.003));
+        assert!(!balls_still(&[a], &[a, b], 0.003));
+        assert!(balls_still(&[], &[], 0.003));
+    }
 
     const FAR_END: Vector3<f64> = Vector3::new(2.112, 0.163, 0.025);
     const NEAR: Vector3<f64> = Vector3::new(0.33, 0.01, 0.025);
