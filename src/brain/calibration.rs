@@ -203,6 +203,7 @@ pub fn calibrate(runner: &mut Runner, knowledge: &Knowledge, cfg: &CalibrationCo
     let nominal = nominal_camera(knowledge.layout.table, w, h);
     runner.fingers = FINGERS_OPEN;
     let mut observations = Vec::new();
+    log::trace!("calibration tour from {:.4?}", runner.hold);
     for q in tour(knowledge, cfg, runner.hold) {
         runner.move_to(q, cfg.speed_fraction)?;
         runner.wait(cfg.settle_s)?;
@@ -352,36 +353,86 @@ pub fn solve(obs: &[Sighting], radius: f64, initial: &PinholeCamera) -> (Pinhole
 mod tests {
     use super::*;
     use crate::brain::clearance;
+    use crate::brain::control::Trajectory;
     use crate::brain::knowledge::PARK_POSE;
 
+    /// Seconds of the moves through `poses` from `start`, and of the move
+    /// from the last to the parking pose.
+    fn timed(start: Joints, poses: &[Joints], k: &Knowledge, cfg: &CalibrationConfig) -> (f64, f64) {
+        let time = |a: Joints, b: Joints| {
+            Trajectory::fastest(a, b, &k.limits, cfg.speed_fraction)
+                .unwrap()
+                .duration
+        };
+        let mut at = start;
+        let mut moves = 0.0;
+        for q in poses {
+            moves += time(at, *q);
+            at = *q;
+        }
+        (moves, time(at, PARK_POSE))
+    }
+
+    /// The tour as chosen before session 24, over the same solutions: at
+    /// each place the clear one nearest the last pose.
+    fn nearest_the_last(k: &Knowledge, cfg: &CalibrationConfig, start: Joints) -> Vec<Joints> {
+        let camera = nominal_camera(k.layout.table, cfg.image_size.0, cfg.image_size.1).position;
+        let mut at = start;
+        let mut poses = Vec::new();
+        for target in &cfg.ball_targets {
+            let pose = presenting_pose(target, &k.marker_in_ee, &camera);
+            let nearest = tour::clear_solutions(&pose, k.table_top_z, cfg.clearance)
+                .iter()
+                .map(|q| tour::nearest_turn(q, &at))
+                .filter(|q| clearance::move_is_clear(&at, q, k.table_top_z, cfg.clearance))
+                .min_by(|a, b| distance(a, &at).total_cmp(&distance(b, &at)));
+            if let Some(q) = nearest {
+                poses.push(q);
+                at = q;
+            }
+        }
+        poses
+    }
+
+    fn distance(a: &Joints, b: &Joints) -> f64 {
+        a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum()
+    }
+
     /// The calibration's tour on either table, from the upright pose the
-    /// arm starts in and from one turned well round: every pose shows the marker
-    /// where planned, every move and the move to park after it keeps the
-    /// arm clear of the balls, and the tour ends within half a turn of the
-    /// parking pose at every joint.
+    /// arm starts in, as the encoders read it (within 1e-4 rad): every pose
+    /// shows the marker where planned, every move and the move to park
+    /// after it keeps the arm clear of the balls, the tour and the way home
+    /// take no longer than the nearest-the-last tour's, and the way home
+    /// takes at most 1 s (the nearest-the-last tour, its first solution
+    /// found from the start, at times ended a turn of joints 1 and 6 away,
+    /// and the first reach took 2.4 s).
     #[test]
-    fn the_calibration_tour_keeps_the_arm_off_the_table_and_near_the_pick() {
+    fn the_calibration_tour_is_quick_clear_and_ends_near_the_pick() {
         let cfg = CalibrationConfig::default();
         let h = std::f64::consts::FRAC_PI_2;
         let upright = [0.0, -h, 0.0, -h, 0.0, 0.0];
-        // The upright pose with the base a turn and more around: a start
-        // from which the nearest-the-last tour ended a turn from the pick.
-        let wandered = [2.5, -h, 0.0, -h, 0.0, 2.5];
+        let starts = [
+            [0.0; 6],
+            [1e-4; 6],
+            [-1e-4; 6],
+            [1e-4, -1e-4, 1e-4, -1e-4, 1e-4, -1e-4],
+        ]
+        .map(|d| -> Joints { std::array::from_fn(|i| upright[i] + d[i]) });
         for table in [crate::layout::Table::Seed, crate::layout::Table::Regulation] {
             let layout = crate::layout::Layout::new(table, crate::layout::Rack::Ten);
             let k = Knowledge::for_layout(crate::plant::BallKind::Seed, layout).unwrap();
-            let camera = Vector3::from(table.overhead_camera());
-            for start in [upright, wandered] {
+            let camera = nominal_camera(table, cfg.image_size.0, cfg.image_size.1).position;
+            for start in starts {
                 let poses = tour(&k, &cfg, start);
                 assert!(poses.len() > cfg.min_poses, "only {} poses", poses.len());
                 let mut at = start;
                 for q in &poses {
                     assert!(clearance::move_is_clear(&at, q, k.table_top_z, cfg.clearance));
-                    let ee = kinematics::forward(q) * Point3::from(k.marker_in_ee);
                     let shown = cfg.ball_targets.iter().any(|t| {
                         let pose = presenting_pose(t, &k.marker_in_ee, &camera);
-                        (ee.coords - t).norm() < 1e-6
-                            && (kinematics::forward(q).rotation.angle_to(&pose.rotation)) < 1e-6
+                        let ee = kinematics::forward(q);
+                        (ee.translation.vector - pose.translation.vector).norm() < 1e-6
+                            && ee.rotation.angle_to(&pose.rotation) < 1e-6
                     });
                     assert!(shown, "{q:?} shows no target");
                     at = *q;
@@ -392,8 +443,17 @@ mod tests {
                     k.table_top_z,
                     cfg.clearance
                 ));
-                let off = (0..6).map(|i| (at[i] - PARK_POSE[i]).abs()).fold(0.0, f64::max);
-                assert!(off <= std::f64::consts::PI, "{table:?}: the tour ends at {at:?}");
+                let (moves, home) = timed(start, &poses, &k, &cfg);
+                let greedy = nearest_the_last(&k, &cfg, start);
+                let (g_moves, g_home) = timed(start, &greedy, &k, &cfg);
+                eprintln!(
+                    "{table:?}: {} poses, moves {moves:.3} s, home {home:.3} s; nearest the last {} poses, {g_moves:.3} s, {g_home:.3} s",
+                    poses.len(),
+                    greedy.len()
+                );
+                assert!(poses.len() >= greedy.len());
+                assert!(moves + home <= g_moves + g_home + 1e-9);
+                assert!(home <= 1.0, "{table:?}: the tour ends at {at:?}");
             }
         }
     }

@@ -1,7 +1,8 @@
 //! The calibration's tour: at each place the hand shows its marker, which
-//! of the arm's joint solutions it stands in, chosen for the quickest tour
-//! from where the arm is, through the places in their order, to the
-//! parking pose, where the pick's reaches start. (Chosen one at a time,
+//! of the arm's joint solutions it stands in (and at which whole turns of
+//! each joint), chosen for the quickest tour from where the arm is,
+//! through the places in their order, to the parking pose, where the
+//! pick's reaches start. (Chosen one at a time,
 //! each nearest the last, a tour could wander into another branch and end
 //! a whole turn of joints 1 and 6 from the pick's: the first reach of a
 //! regulation-table game then took 2.4 s to unwind it.)
@@ -17,12 +18,22 @@ use nalgebra::Isometry3;
 /// place is left out only where no clear way leads through it.
 const SKIP_COST: f64 = 100.0;
 
+/// IK starts per place: enough to find every branch.
+const SEEDS: i32 = 96;
+
 /// A tour may pass over at most this many places in a row.
 const MAX_SKIPPED: usize = 2;
 
-/// The least cost of a tour that ends at a candidate, and the place and
-/// candidate before it (`None`: it came from the start).
-type Best = (f64, Option<(usize, usize)>);
+/// The quickest tour found to end at a place's candidate: its cost, the
+/// joint angles it stands in there (the candidate turned by whole turns to
+/// where the tour comes from), and the place and candidate before it
+/// (`None`: it came from the start).
+#[derive(Debug, Clone, Copy)]
+struct Best {
+    cost: f64,
+    at: Joints,
+    from: Option<(usize, usize)>,
+}
 
 /// How the tour moves: its clearance over the table and its speed.
 #[derive(Debug, Clone, Copy)]
@@ -36,16 +47,16 @@ pub struct TourSpec<'a> {
 }
 
 /// The joint solutions for `pose` that keep the arm `clearance` over the
-/// table, each within half a turn of the parking pose at every joint (the
-/// pick's branch): the IK is started from the parking pose and from copies
-/// of it spread over the joint ranges (most poses are reached elbow up and
-/// elbow down, wrist flipped or not).
+/// table, each once (every angle within half a turn of 0): the IK is
+/// started from the parking pose and from copies of it spread over the
+/// joint ranges (most poses are reached elbow up and elbow down, wrist
+/// flipped or not).
 pub fn clear_solutions(pose: &Isometry3<f64>, table_z: f64, clearance: f64) -> Vec<Joints> {
     let opts = IkOptions {
         restarts: 0,
         ..IkOptions::default()
     };
-    let seeds = (0..24).map(|k| -> Joints {
+    let seeds = (0..SEEDS).map(|k| -> Joints {
         std::array::from_fn(|i| {
             let h = crate::mujoco::halton(k, [2, 3, 5, 7, 11, 13][i]);
             let spread = if k == 0 { 0.0 } else { 2.0 * h - 1.0 };
@@ -54,7 +65,7 @@ pub fn clear_solutions(pose: &Isometry3<f64>, table_z: f64, clearance: f64) -> V
     });
     let mut found: Vec<Joints> = Vec::new();
     for q in seeds.filter_map(|seed| kinematics::inverse(pose, &seed, &opts).ok()) {
-        let q: Joints = std::array::from_fn(|i| PARK_POSE[i] + kinematics::wrap(q[i] - PARK_POSE[i]));
+        let q = q.map(kinematics::wrap);
         let new = found.iter().all(|f| max_difference(f, &q) > 1e-3);
         if new && clearance::lowest_point(&q, table_z) >= clearance {
             found.push(q);
@@ -67,29 +78,51 @@ fn max_difference(a: &Joints, b: &Joints) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
 }
 
+/// `q` turned by whole turns, joint by joint, to the angles nearest `near`
+/// within the joints' range.
+pub fn nearest_turn(q: &Joints, near: &Joints) -> Joints {
+    let (limit, turn) = (kinematics::JOINT_LIMIT, std::f64::consts::TAU);
+    std::array::from_fn(|i| {
+        let a = near[i] + kinematics::wrap(q[i] - near[i]);
+        if a > limit {
+            a - turn
+        } else if a < -limit {
+            a + turn
+        } else {
+            a
+        }
+    })
+}
+
 /// The quickest tour from `start` through one of `candidates[p]` at each
-/// place `p`, in order, to the parking pose, every move clear of the table:
-/// the poses it stands in. A place with no candidate, or none that a clear
-/// move reaches, is left out.
+/// place `p`, in order, to the parking pose, every move clear of the
+/// table: the joint angles it stands in. Each candidate is taken turned to
+/// the angles nearest where the tour comes from, so that a move between
+/// places never goes the long way round, and the way back to the parking
+/// pose counts. A place with no candidate, or none that a clear move
+/// reaches, is left out.
 pub fn quickest(start: Joints, candidates: &[Vec<Joints>], spec: &TourSpec) -> Vec<Joints> {
     let n = candidates.len();
-    // best[p][c]: the quickest tour that ends standing in candidates[p][c].
     let mut best: Vec<Vec<Best>> = Vec::with_capacity(n);
     for (p, here) in candidates.iter().enumerate() {
         let row = here
             .iter()
             .map(|q| {
-                let mut from_start = (move_cost(&start, q, spec) + SKIP_COST * p as f64, None);
-                for back in p.saturating_sub(MAX_SKIPPED + 1)..p {
-                    for (c, (cost, _)) in best[back].iter().enumerate() {
-                        let skipped = (p - back - 1) as f64;
-                        let via = cost + move_cost(&candidates[back][c], q, spec) + SKIP_COST * skipped;
-                        if via < from_start.0 {
-                            from_start = (via, Some((back, c)));
+                let reach = |from: &Joints, cost: f64, skipped: usize, prev| {
+                    let at = nearest_turn(q, from);
+                    let cost = cost + move_cost(from, &at, spec) + SKIP_COST * skipped as f64;
+                    Best { cost, at, from: prev }
+                };
+                let mut b = reach(&start, 0.0, p, None);
+                for (back, row) in best.iter().enumerate().skip(p.saturating_sub(MAX_SKIPPED + 1)) {
+                    for (c, before) in row.iter().enumerate() {
+                        let via = reach(&before.at, before.cost, p - back - 1, Some((back, c)));
+                        if via.cost < b.cost {
+                            b = via;
                         }
                     }
                 }
-                from_start
+                b
             })
             .collect();
         best.push(row);
@@ -97,16 +130,17 @@ pub fn quickest(start: Joints, candidates: &[Vec<Joints>], spec: &TourSpec) -> V
     let last = (n.saturating_sub(MAX_SKIPPED + 1)..n)
         .flat_map(|p| (0..candidates[p].len()).map(move |c| (p, c)))
         .map(|(p, c)| {
-            let end = best[p][c].0 + move_cost(&candidates[p][c], &PARK_POSE, spec);
-            (end + SKIP_COST * (n - 1 - p) as f64, (p, c))
+            let b = &best[p][c];
+            let home = move_cost(&b.at, &PARK_POSE, spec);
+            (b.cost + home + SKIP_COST * (n - 1 - p) as f64, (p, c))
         })
         .filter(|(cost, _)| cost.is_finite())
         .min_by(|a, b| a.0.total_cmp(&b.0));
     let mut poses = Vec::new();
     let mut at = last.map(|(_, pc)| pc);
     while let Some((p, c)) = at {
-        poses.push(candidates[p][c]);
-        at = best[p][c].1;
+        poses.push(best[p][c].at);
+        at = best[p][c].from;
     }
     poses.reverse();
     poses
@@ -168,7 +202,11 @@ mod tests {
                     c
                 })
                 .collect();
-            assert_eq!(quickest(PARK_POSE, &candidates, &spec), expected);
+            let tour = quickest(PARK_POSE, &candidates, &spec);
+            assert_eq!(tour.len(), expected.len());
+            for (q, e) in tour.iter().zip(&expected) {
+                assert!(max_difference(q, e) < 1e-12, "{tour:?}");
+            }
         }
         // A place with no candidate is left out; one far off the table's
         // clearance too.
