@@ -30,7 +30,7 @@ pub mod twin;
 pub mod vision;
 
 use crate::brain::ballistics::BallState;
-use crate::brain::calibration::{CalibrationConfig, calibrate};
+use crate::brain::calibration::CalibrationConfig;
 use crate::brain::control::TrackingStats;
 
 use crate::brain::knowledge::{Knowledge, PARK_POSE};
@@ -206,6 +206,9 @@ pub struct Player<T: ThrowPlanner> {
     pub cups: CupConfig,
     /// Image size of the looks at the table.
     pub camera_size: (u32, u32),
+    /// The calibration tour's joint solutions, found once for the
+    /// `calibration` they were found under ([`calibration::tour_places`]).
+    tour_places: Option<(CalibrationConfig, Vec<Vec<crate::io::Joints>>)>,
 }
 
 /// The player for `planner`, loaded from the brain's own files and told
@@ -234,6 +237,7 @@ impl<T: ThrowPlanner> Player<T> {
             calibration: CalibrationConfig::default(),
             cups: CupConfig::default(),
             camera_size: (640, 480),
+            tour_places: None,
         })
     }
 
@@ -258,7 +262,8 @@ impl<T: ThrowPlanner> Player<T> {
         };
         let cups = self.rack_from(&seen);
         log.cups = Some(cups.clone());
-        self.pick_from(runner, &frame, cups, log)
+        let balls = crate::brain::pick::balls_seen(&frame, &self.knowledge, &self.pick);
+        self.pick_from(runner, balls, cups, log)
     }
 
     /// The image of a look taken where the arm stands, if it stands out of
@@ -283,8 +288,16 @@ impl<T: ThrowPlanner> Player<T> {
         runner.latency_ticks = latency_ticks;
         log::debug!("measured command latency: {latency_ticks} ticks");
         log.latency_ticks = Some(latency_ticks);
-        let k = &self.knowledge;
-        let calibration = calibrate(runner, k, &self.calibration)?;
+        let (k, cfg) = (&self.knowledge, &self.calibration);
+        if self
+            .tour_places
+            .as_ref()
+            .is_none_or(|(found_for, _)| found_for != cfg)
+        {
+            self.tour_places = Some((cfg.clone(), calibration::tour_places(k, cfg)));
+        }
+        let places = self.tour_places.as_ref().map_or(&[][..], |(_, p)| p);
+        let calibration = calibration::calibrate_through(runner, places, k, cfg)?;
         let camera = calibration.camera_at(self.camera_size.0, self.camera_size.1);
         log.calibration_rms_px = Some(calibration.rms_px);
         log.camera = Some(camera.clone());
@@ -351,19 +364,19 @@ impl<T: ThrowPlanner> Player<T> {
         (frame, seen)
     }
 
-    /// Picks the nearest ball seen in `frame` (closing the fingers on it;
+    /// Picks the nearest of the `balls` seen (closing the fingers on it;
     /// the lift is left to the throw, which blends it into its wind-up);
     /// the belief the throw starts from.
     fn pick_from(
         &mut self,
         runner: &mut Runner,
-        frame: &CameraFrame,
+        balls: Vec<Vector3<f64>>,
         cups: Vec<Vector3<f64>>,
         log: &mut BrainLog,
     ) -> Result<Belief> {
         let latency_ticks = runner.latency_ticks;
         let k = &self.knowledge;
-        let (plan, others) = crate::brain::pick::reach_and_close(runner, frame, k, &self.pick)?;
+        let (plan, others) = crate::brain::pick::reach_and_close(runner, balls, k, &self.pick)?;
         let q_grasp = runner.sense().q;
         log.pick = Some(plan);
         // Where the ball sits in the hand, from the detection at the grasp.
@@ -424,8 +437,7 @@ impl<T: ThrowPlanner> Player<T> {
                 log.cleared = true;
                 break;
             }
-            let picked =
-                self.pick_or_wait(runner, &frame, view.rims.clone(), log, &mut looks_without_ball)?;
+            let picked = self.pick_or_wait(runner, balls, view.rims.clone(), log, &mut looks_without_ball)?;
             let Some(mut belief) = picked else { continue };
             belief.let_go_late = log.let_go.lateness();
             let residual = &log.residual;
@@ -466,18 +478,18 @@ impl<T: ThrowPlanner> Player<T> {
         })
     }
 
-    /// Picks a ball seen in `frame`; `None` once it has waited a second
+    /// Picks one of the `balls` seen; `None` once it has waited a second
     /// because none is seen or within reach (the ball boy may not have put
     /// it back yet), for at most [`LOOKS_WITHOUT_BALL`] looks in a row.
     fn pick_or_wait(
         &mut self,
         runner: &mut Runner,
-        frame: &CameraFrame,
+        balls: Vec<Vector3<f64>>,
         cups: Vec<Vector3<f64>>,
         log: &mut BrainLog,
         looks_without_ball: &mut usize,
     ) -> Result<Option<Belief>> {
-        match self.pick_from(runner, frame, cups, log) {
+        match self.pick_from(runner, balls, cups, log) {
             Err(crate::Error::NoBallDetected | crate::Error::NoBallInReach { .. })
                 if *looks_without_ball < LOOKS_WITHOUT_BALL =>
             {

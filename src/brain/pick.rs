@@ -125,17 +125,16 @@ pub fn snapshot(runner: &mut Runner, size: (u32, u32)) -> Result<Snapshot> {
     })
 }
 
-/// From an image taken with the arm out of view: plans, reaches the
-/// nearest ball (from where the arm stands, or by the parking pose) and
-/// closes the fingers around it. Returns the plan and the other balls
-/// seen.
+/// From the balls `detected` in an image taken with the arm out of view
+/// ([`balls_seen`]): plans, reaches the nearest ball (from where the arm
+/// stands, or by the parking pose) and closes the fingers around it.
+/// Returns the plan and the other balls seen.
 pub fn reach_and_close(
     runner: &mut Runner,
-    frame: &CameraFrame,
+    detected: Vec<Vector3<f64>>,
     knowledge: &Knowledge,
     cfg: &PickConfig,
 ) -> Result<(PickPlan, Vec<Vector3<f64>>)> {
-    let detected = balls_seen(frame, knowledge, cfg);
     let plan = plan_pick(&detected, cfg)?;
     // Act: by the parking pose where the straight way over the ball would
     // take the arm lower than it will be there.
