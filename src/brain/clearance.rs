@@ -19,9 +19,9 @@ pub const HAND_RADIUS: f64 = 0.08;
 /// Height above the table top (z = `table_z`) of the lowest surface of the
 /// arm from the elbow on (the shoulder and base never move down).
 pub fn lowest_point(q: &Joints, table_z: f64) -> f64 {
-    let joints = kinematics::joint_points(q);
+    let (joints, grip) = kinematics::joint_and_grip_points(q);
     let links = joints[2..].iter().map(|p| p.z - LINK_RADIUS);
-    let hand = kinematics::grip_position(q).z - HAND_RADIUS;
+    let hand = grip.z - HAND_RADIUS;
     links.chain(std::iter::once(hand)).fold(f64::INFINITY, f64::min) - table_z
 }
 

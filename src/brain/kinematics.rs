@@ -98,13 +98,27 @@ pub fn forward(theta: &Joints) -> Isometry3<f64> {
 /// World positions of the six joints' axis points (Table 1's points, carried
 /// by the joints before each): where the links' joints are.
 pub fn joint_points(theta: &Joints) -> [Vector3<f64>; 6] {
+    joint_and_grip_points(theta).0
+}
+
+/// The joints' axis points and the grip point, from one pass of the
+/// product of exponentials (the clearance checks need both, thousands of
+/// times a tour); each the same, to the bit, as [`joint_points`] and
+/// [`grip_position`] give.
+pub fn joint_and_grip_points(theta: &Joints) -> ([Vector3<f64>; 6], Vector3<f64>) {
     let screws = space_screws();
     let mut t = Isometry3::identity();
-    std::array::from_fn(|i| {
+    let points = std::array::from_fn(|i| {
         let p = (t * Point3::from(Vector3::from(JOINT_POINTS[i]))).coords;
         t *= screws[i].exp(theta[i]);
         p
-    })
+    });
+    (points, grip_of(&t))
+}
+
+/// The grip point of the arm whose joints' exponentials multiply to `t`.
+fn grip_of(t: &Isometry3<f64>) -> Vector3<f64> {
+    ((t * home_ee()) * Point3::from(grip_in_ee())).coords
 }
 
 /// World position of the grip point.
@@ -114,6 +128,13 @@ pub fn grip_position(theta: &Joints) -> Vector3<f64> {
 
 /// Space Jacobian (6 × 6, rows ω then v) at θ: column i is Ad(e^{[S1]θ1}⋯) S_i.
 pub fn space_jacobian(theta: &Joints) -> Matrix6<f64> {
+    forward_and_jacobian(theta).1
+}
+
+/// [`forward`] and [`space_jacobian`] from one pass of the exponentials
+/// (the inverse kinematics needs both at every iteration); each the same,
+/// to the bit, as the function alone gives.
+pub fn forward_and_jacobian(theta: &Joints) -> (Isometry3<f64>, Matrix6<f64>) {
     let screws = space_screws();
     let mut j = Matrix6::zeros();
     let mut t = Isometry3::identity();
@@ -126,7 +147,7 @@ pub fn space_jacobian(theta: &Joints) -> Matrix6<f64> {
         j.fixed_view_mut::<3, 1>(3, i).copy_from(&v);
         t *= screws[i].exp(theta[i]);
     }
-    j
+    (t * home_ee(), j)
 }
 
 /// Lateral offset of the grip point from the arm's vertical plane in a
@@ -268,16 +289,16 @@ pub fn inverse(target: &Isometry3<f64>, seed: &Joints, opts: &IkOptions) -> Resu
         }
         let mut err = f64::INFINITY;
         for _ in 0..opts.max_iterations {
-            let e = pose_error(&forward(&q), target);
+            let (at, j) = forward_and_jacobian(&q);
+            let e = pose_error(&at, target);
             let (ew, ev) = (
                 e.fixed_rows::<3>(0).norm(),
-                (target.translation.vector - forward(&q).translation.vector).norm(),
+                (target.translation.vector - at.translation.vector).norm(),
             );
             err = ew.max(ev);
             if err < opts.tolerance {
                 break;
             }
-            let j = space_jacobian(&q);
             // Damping shrinks with the error (Levenberg–Marquardt style): it
             // keeps steps sane far from the target, and near a singular pose
             // (elbow straight, wrist aligned) a fixed λ would stall the last

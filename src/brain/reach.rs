@@ -13,8 +13,8 @@ use nalgebra::{Point3, Vector3};
 /// The largest speed of the held ball along `u` (unit) at pose `q` with
 /// every joint at most at its speed limit: Σ |u · ∂p/∂θᵢ| · limitᵢ.
 pub fn speed_bound(q: &Joints, u: &Vector3<f64>, limits: &Limits) -> f64 {
-    let j = kinematics::space_jacobian(q);
-    let p = (kinematics::forward(q) * Point3::from(kinematics::grip_in_ee())).coords;
+    let (ee, j) = kinematics::forward_and_jacobian(q);
+    let p = (ee * Point3::from(kinematics::grip_in_ee())).coords;
     (0..6)
         .map(|i| {
             let w = Vector3::new(j[(0, i)], j[(1, i)], j[(2, i)]);
@@ -167,8 +167,8 @@ pub fn exact_speed(q: &Joints, u: &Vector3<f64>, limits: &Limits) -> Option<(f64
 
 /// The held ball's velocity per unit of each joint's speed limit at `q`.
 fn point_jacobian(q: &Joints, limits: &Limits) -> [Vector3<f64>; 6] {
-    let j = kinematics::space_jacobian(q);
-    let p = (kinematics::forward(q) * Point3::from(kinematics::grip_in_ee())).coords;
+    let (ee, j) = kinematics::forward_and_jacobian(q);
+    let p = (ee * Point3::from(kinematics::grip_in_ee())).coords;
     std::array::from_fn(|i| {
         let w = Vector3::new(j[(0, i)], j[(1, i)], j[(2, i)]);
         let v = Vector3::new(j[(3, i)], j[(4, i)], j[(5, i)]);

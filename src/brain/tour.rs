@@ -108,15 +108,16 @@ pub fn quickest(start: Joints, candidates: &[Vec<Joints>], spec: &TourSpec) -> V
         let row = here
             .iter()
             .map(|q| {
-                let reach = |from: &Joints, cost: f64, skipped: usize, prev| {
+                let reach = |from: &Joints, cost: f64, skipped: usize, prev, bound: f64| {
                     let at = nearest_turn(q, from);
-                    let cost = cost + move_cost(from, &at, spec) + SKIP_COST * skipped as f64;
+                    let cost = cost + move_time(from, &at, spec) + SKIP_COST * skipped as f64;
+                    let cost = clear_or_infinite(cost, bound, from, &at, spec);
                     Best { cost, at, from: prev }
                 };
-                let mut b = reach(&start, 0.0, p, None);
+                let mut b = reach(&start, 0.0, p, None, f64::INFINITY);
                 for (back, row) in best.iter().enumerate().skip(p.saturating_sub(MAX_SKIPPED + 1)) {
                     for (c, before) in row.iter().enumerate() {
-                        let via = reach(&before.at, before.cost, p - back - 1, Some((back, c)));
+                        let via = reach(&before.at, before.cost, p - back - 1, Some((back, c)), b.cost);
                         if via.cost < b.cost {
                             b = via;
                         }
@@ -127,15 +128,19 @@ pub fn quickest(start: Joints, candidates: &[Vec<Joints>], spec: &TourSpec) -> V
             .collect();
         best.push(row);
     }
-    let last = (n.saturating_sub(MAX_SKIPPED + 1)..n)
-        .flat_map(|p| (0..candidates[p].len()).map(move |c| (p, c)))
-        .map(|(p, c)| {
-            let b = &best[p][c];
-            let home = move_cost(&b.at, &PARK_POSE, spec);
-            (b.cost + home + SKIP_COST * (n - 1 - p) as f64, (p, c))
-        })
-        .filter(|(cost, _)| cost.is_finite())
-        .min_by(|a, b| a.0.total_cmp(&b.0));
+    let mut last: Option<(f64, (usize, usize))> = None;
+    let first = n.saturating_sub(MAX_SKIPPED + 1);
+    for (p, row) in best.iter().enumerate().skip(first) {
+        for (c, b) in row.iter().enumerate() {
+            let bound = last.map_or(f64::INFINITY, |(cost, _)| cost);
+            let home = move_time(&b.at, &PARK_POSE, spec);
+            let cost = b.cost + home + SKIP_COST * (n - 1 - p) as f64;
+            let cost = clear_or_infinite(cost, bound, &b.at, &PARK_POSE, spec);
+            if cost.is_finite() && cost < bound {
+                last = Some((cost, (p, c)));
+            }
+        }
+    }
     let mut poses = Vec::new();
     let mut at = last.map(|(_, pc)| pc);
     while let Some((p, c)) = at {
@@ -146,13 +151,22 @@ pub fn quickest(start: Joints, candidates: &[Vec<Joints>], spec: &TourSpec) -> V
     poses
 }
 
-/// How long the move from `a` to `b` takes (s); infinite where it would
-/// come closer to the table than the tour's clearance.
-fn move_cost(a: &Joints, b: &Joints, spec: &TourSpec) -> f64 {
-    if !clearance::move_is_clear(a, b, spec.table_z, spec.clearance) {
-        return f64::INFINITY;
-    }
+/// How long the move from `a` to `b` takes (s), clear of the table or not.
+fn move_time(a: &Joints, b: &Joints, spec: &TourSpec) -> f64 {
     Trajectory::fastest(*a, *b, spec.limits, spec.speed_fraction).map_or(f64::INFINITY, |t| t.duration)
+}
+
+/// A tour's `cost` through the move from `a` to `b`, or infinite where the
+/// move comes closer to the table than the tour's clearance. A cost of
+/// `bound` or more cannot make a quicker tour, so its move's clearance
+/// (the costly part: the arm's kinematics every 0.02 rad) is not checked
+/// and it counts as infinite.
+fn clear_or_infinite(cost: f64, bound: f64, a: &Joints, b: &Joints, spec: &TourSpec) -> f64 {
+    if cost < bound && clearance::move_is_clear(a, b, spec.table_z, spec.clearance) {
+        cost
+    } else {
+        f64::INFINITY
+    }
 }
 
 #[cfg(test)]

@@ -104,17 +104,22 @@ impl<'w> Watched<'w> {
         Ok(())
     }
 
-    fn row(&mut self, ball: usize) -> Result<TrajectoryRow> {
-        let scene = self.world.truth_mut();
-        scene.sim.forward()?;
+    /// The released ball's state after the step, read from its free joint:
+    /// `qpos` and `qvel` are already the step's end, where the derived
+    /// `xpos` would need a whole `mj_forward` a step (3 % of an episode).
+    fn row(&self, ball: usize) -> Result<TrajectoryRow> {
+        let scene = self.world.truth();
         let b = scene.ids.balls[ball];
-        let da = scene.sim.model().joint_dof_adr(b.joint);
-        let v = &scene.sim.qvel()[da..da + 6];
+        let model = scene.sim.model();
+        let (pa, da) = (model.joint_qpos_adr(b.joint), model.joint_dof_adr(b.joint));
+        let (p, v) = (&scene.sim.qpos()[pa..pa + 7], &scene.sim.qvel()[da..da + 6]);
+        let quat =
+            nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(p[3], p[4], p[5], p[6]));
         // A free joint's angular velocity is in the body's own frame.
-        let omega = scene.sim.body_quat(b.body) * nalgebra::Vector3::new(v[3], v[4], v[5]);
+        let omega = quat * nalgebra::Vector3::new(v[3], v[4], v[5]);
         Ok(TrajectoryRow {
             t: scene.sim.time(),
-            pos: scene.true_ball_position(ball).into(),
+            pos: [p[0], p[1], p[2]],
             vel: [v[0], v[1], v[2]],
             omega: omega.into(),
         })

@@ -56,7 +56,7 @@ impl Gripper {
     /// set-points the robot commands and the finger angles the hand has.
     pub fn after_step(scene: &mut Scene, command: &[f64; 3], fingers: &[f64; 3]) -> Result<()> {
         let radius = scene.sim.model().geom_size(scene.ids.balls[0].geom)[0];
-        let contact = finger_contact_angle(radius);
+        let contact = contact_angle_memo(radius);
         let g = &scene.gripper;
         let enclosing = fingers.iter().all(|&f| f >= contact - g.enclose_margin);
         let opening = command.iter().all(|&c| c < contact - g.enclose_margin);
@@ -97,6 +97,23 @@ pub const FINGERS_CLOSED: [f64; 3] = [0.7; 3];
 /// angle, and the grip point is 0.059 m beyond the flange.
 pub fn finger_contact_angle(radius: f64) -> f64 {
     finger_angle_with_gap(radius, 0.0)
+}
+
+/// [`finger_contact_angle`], remembered for the last radius asked on this
+/// thread: every world step asks, and the bisection (60 steps of sines and
+/// cosines) was 2 % of an episode.
+fn contact_angle_memo(radius: f64) -> f64 {
+    thread_local! {
+        static LAST: std::cell::Cell<Option<(f64, f64)>> = const { std::cell::Cell::new(None) };
+    }
+    LAST.with(|last| match last.get() {
+        Some((r, angle)) if r.to_bits() == radius.to_bits() => angle,
+        _ => {
+            let angle = finger_contact_angle(radius);
+            last.set(Some((radius, angle)));
+            angle
+        }
+    })
 }
 
 /// Finger angle (rad) at which each finger is `clearance` (m) from a ball
