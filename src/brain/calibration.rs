@@ -49,7 +49,7 @@ pub fn nominal_camera(table: Table, width: u32, height: u32) -> PinholeCamera {
 }
 
 /// Parameters of a calibration run.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct CalibrationConfig {
     /// Where the held ball's centre is shown to the camera (world, m).
     pub ball_targets: Vec<Vector3<f64>>,
@@ -173,55 +173,29 @@ fn presenting_pose(ball: &Vector3<f64>, ball_in_ee: &Vector3<f64>, camera: &Vect
 /// of the table, in the order it goes through them: the quickest such
 /// tour that ends at the parking pose ([`tour::quickest`]).
 pub fn tour(knowledge: &Knowledge, cfg: &CalibrationConfig, start: Joints) -> Vec<Joints> {
-    tour_through(&tour_places(knowledge, cfg), knowledge, cfg, start)
-}
-
-/// The clear joint solutions that show the marker at each of
-/// `cfg.ball_targets` ([`tour::clear_solutions`]): they depend on what the
-/// robot knows and on `cfg` only, not on where the arm stands, so a brain
-/// finds them once (about 0.2 s) for all its episodes.
-pub fn tour_places(knowledge: &Knowledge, cfg: &CalibrationConfig) -> Vec<Vec<Joints>> {
     let (w, h) = cfg.image_size;
     let camera = nominal_camera(knowledge.layout.table, w, h).position;
-    cfg.ball_targets
+    let places: Vec<Vec<Joints>> = cfg
+        .ball_targets
         .iter()
         .map(|target| {
             let pose = presenting_pose(target, &knowledge.marker_in_ee, &camera);
             tour::clear_solutions(&pose, knowledge.table_top_z, cfg.clearance)
         })
-        .collect()
-}
-
-/// [`tour`] through the solutions `places` ([`tour_places`]).
-fn tour_through(
-    places: &[Vec<Joints>],
-    knowledge: &Knowledge,
-    cfg: &CalibrationConfig,
-    start: Joints,
-) -> Vec<Joints> {
+        .collect();
     let spec = TourSpec {
         table_z: knowledge.table_top_z,
         clearance: cfg.clearance,
         limits: &knowledge.limits,
         speed_fraction: cfg.speed_fraction,
     };
-    tour::quickest(start, places, &spec)
+    tour::quickest(start, &places, &spec)
 }
 
 /// Shows the hand's marker to the camera at each of `cfg.ball_targets`,
 /// measures, and fits the camera. Poses the arm cannot reach, or where the
 /// marker is not wholly in view, are skipped.
 pub fn calibrate(runner: &mut Runner, knowledge: &Knowledge, cfg: &CalibrationConfig) -> Result<Calibration> {
-    calibrate_through(runner, &tour_places(knowledge, cfg), knowledge, cfg)
-}
-
-/// [`calibrate`] with the tour's solutions found already ([`tour_places`]).
-pub fn calibrate_through(
-    runner: &mut Runner,
-    places: &[Vec<Joints>],
-    knowledge: &Knowledge,
-    cfg: &CalibrationConfig,
-) -> Result<Calibration> {
     let (w, h) = cfg.image_size;
     let radius = knowledge.marker_radius;
     let ball_in_ee = &knowledge.marker_in_ee;
@@ -229,7 +203,7 @@ pub fn calibrate_through(
     runner.fingers = FINGERS_OPEN;
     let mut observations = Vec::new();
     log::trace!("calibration tour from {:.4?}", runner.hold);
-    for q in tour_through(places, knowledge, cfg, runner.hold) {
+    for q in tour(knowledge, cfg, runner.hold) {
         runner.move_to(q, cfg.speed_fraction)?;
         runner.wait(cfg.settle_s)?;
         let q = runner.sense().q;

@@ -3,6 +3,7 @@
 //! [`control`]) and plans ([`pick`], [`throw`]). It reaches the world only
 //! through [`crate::io`].
 
+pub mod analytic_ik;
 pub mod ballistics;
 pub mod calibration;
 pub mod call;
@@ -206,9 +207,6 @@ pub struct Player<T: ThrowPlanner> {
     pub cups: CupConfig,
     /// Image size of the looks at the table.
     pub camera_size: (u32, u32),
-    /// The calibration tour's joint solutions, found once for the
-    /// `calibration` they were found under ([`calibration::tour_places`]).
-    tour_places: Option<(CalibrationConfig, Vec<Vec<crate::io::Joints>>)>,
 }
 
 /// The player for `planner`, loaded from the brain's own files and told
@@ -237,7 +235,6 @@ impl<T: ThrowPlanner> Player<T> {
             calibration: CalibrationConfig::default(),
             cups: CupConfig::default(),
             camera_size: (640, 480),
-            tour_places: None,
         })
     }
 
@@ -288,16 +285,7 @@ impl<T: ThrowPlanner> Player<T> {
         runner.latency_ticks = latency_ticks;
         log::debug!("measured command latency: {latency_ticks} ticks");
         log.latency_ticks = Some(latency_ticks);
-        let (k, cfg) = (&self.knowledge, &self.calibration);
-        if self
-            .tour_places
-            .as_ref()
-            .is_none_or(|(found_for, _)| found_for != cfg)
-        {
-            self.tour_places = Some((cfg.clone(), calibration::tour_places(k, cfg)));
-        }
-        let places = self.tour_places.as_ref().map_or(&[][..], |(_, p)| p);
-        let calibration = calibration::calibrate_through(runner, places, k, cfg)?;
+        let calibration = calibration::calibrate(runner, &self.knowledge, &self.calibration)?;
         let camera = calibration.camera_at(self.camera_size.0, self.camera_size.1);
         log.calibration_rms_px = Some(calibration.rms_px);
         log.camera = Some(camera.clone());

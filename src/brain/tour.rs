@@ -7,9 +7,10 @@
 //! a whole turn of joints 1 and 6 from the pick's: the first reach of a
 //! regulation-table game then took 2.4 s to unwind it.)
 
+use crate::brain::analytic_ik;
 use crate::brain::clearance;
 use crate::brain::control::Trajectory;
-use crate::brain::kinematics::{self, IkOptions, Joints};
+use crate::brain::kinematics::{self, Joints};
 use crate::brain::knowledge::PARK_POSE;
 use crate::brain::limits::Limits;
 use nalgebra::Isometry3;
@@ -17,9 +18,6 @@ use nalgebra::Isometry3;
 /// What a place left out costs (s): more than any tour's moves, so that a
 /// place is left out only where no clear way leads through it.
 const SKIP_COST: f64 = 100.0;
-
-/// IK starts per place: enough to find every branch.
-const SEEDS: i32 = 96;
 
 /// A tour may pass over at most this many places in a row.
 const MAX_SKIPPED: usize = 2;
@@ -47,25 +45,15 @@ pub struct TourSpec<'a> {
 }
 
 /// The joint solutions for `pose` that keep the arm `clearance` over the
-/// table, each once (every angle within half a turn of 0): the IK is
-/// started from the parking pose and from copies of it spread over the
-/// joint ranges (most poses are reached elbow up and elbow down, wrist
-/// flipped or not).
+/// table, each once (every angle within half a turn of 0): all of the
+/// arm's (at most 8: shoulder, elbow and wrist each one way or the other),
+/// in closed form ([`analytic_ik`]). 96 starts of the numerical inverse
+/// kinematics, which this replaces, found the same solutions to 3e-9 rad
+/// but missed one at 4 of the 16 places on the two tables, and took 1000
+/// times as long (0.2 s a brain).
 pub fn clear_solutions(pose: &Isometry3<f64>, table_z: f64, clearance: f64) -> Vec<Joints> {
-    let opts = IkOptions {
-        restarts: 0,
-        ..IkOptions::default()
-    };
-    let seeds = (0..SEEDS).map(|k| -> Joints {
-        std::array::from_fn(|i| {
-            let h = crate::mujoco::halton(k, [2, 3, 5, 7, 11, 13][i]);
-            let spread = if k == 0 { 0.0 } else { 2.0 * h - 1.0 };
-            PARK_POSE[i] + spread * std::f64::consts::PI
-        })
-    });
     let mut found: Vec<Joints> = Vec::new();
-    for q in seeds.filter_map(|seed| kinematics::inverse(pose, &seed, &opts).ok()) {
-        let q = q.map(kinematics::wrap);
+    for q in analytic_ik::solutions(pose) {
         let new = found.iter().all(|f| max_difference(f, &q) > 1e-3);
         if new && clearance::lowest_point(&q, table_z) >= clearance {
             found.push(q);
