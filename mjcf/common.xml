@@ -56,14 +56,13 @@
     </default>
   </default>
   <asset>
-    <!-- 128^2 texels for the checker's 2 x 2 squares: every model (the
-         world's and each of the brain's) holds its own copy of the texels,
-         and Mesa another; at 512^2 they were 4.6 MB of a process. -->
-    <texture name="floor" type="2d" builtin="checker" rgb1="0.32 0.33 0.36" rgb2="0.26 0.27 0.3" width="128" height="128"/>
-    <!-- A matte floor: a reflective one makes MuJoCo draw every geom a
-         second time, mirrored, in every frame (4x the cost of a small
-         frame under llvmpipe), for a 5 % sheen the robot has no use for. -->
-    <material name="floor" texture="floor" texrepeat="8 8"/>
+    <!-- A plain, matte floor. No texture: the first texture a process
+         uploads has Mesa's llvmpipe compile the shader that makes its
+         mipmaps, 0.1 s of every process (a tenth of a `play`), for a
+         checker the robot has no use for. Not reflective: that makes
+         MuJoCo draw every geom a second time, mirrored, in every frame
+         (4x the cost of a small frame under llvmpipe). -->
+    <material name="floor" rgba="0.29 0.3 0.33 1"/>
     <material name="table" rgba="0.1 0.28 0.18 1" specular="0.1" shininess="0.1"/>
     <material name="wood" rgba="0.42 0.3 0.2 1"/>
   </asset>
