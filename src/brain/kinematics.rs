@@ -1,7 +1,8 @@
 //! UR3 kinematics from the seed report: forward kinematics by the product of
 //! exponentials (its M and screw axes, Tables 1–2), the seed's analytic
 //! inverse kinematics for top-down grasps, and a general damped-least-squares
-//! inverse kinematics that honours the joint limits.
+//! inverse kinematics that honours the joint limits (every solution of a
+//! pose in closed form: [`crate::brain::analytic_ik`]).
 //!
 //! Pure math on the robot's nominal geometry: no simulator involved.
 
