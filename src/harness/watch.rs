@@ -95,7 +95,7 @@ impl<'w> Watched<'w> {
         }
         self.held = held;
         if let Some(ball) = self.released {
-            let row = self.row(ball)?;
+            let row = self.row(ball);
             self.flight.push(row);
         }
         if let Some(r) = &mut self.recorder {
@@ -104,25 +104,17 @@ impl<'w> Watched<'w> {
         Ok(())
     }
 
-    /// The released ball's state after the step, read from its free joint:
-    /// `qpos` and `qvel` are already the step's end, where the derived
-    /// `xpos` would need a whole `mj_forward` a step (3 % of an episode).
-    fn row(&self, ball: usize) -> Result<TrajectoryRow> {
+    /// The released ball's state after the step, from its free joint
+    /// ([`crate::plant::Scene::ball_joint_state`]: no `mj_forward` a step).
+    fn row(&self, ball: usize) -> TrajectoryRow {
         let scene = self.world.truth();
-        let b = scene.ids.balls[ball];
-        let model = scene.sim.model();
-        let (pa, da) = (model.joint_qpos_adr(b.joint), model.joint_dof_adr(b.joint));
-        let (p, v) = (&scene.sim.qpos()[pa..pa + 7], &scene.sim.qvel()[da..da + 6]);
-        let quat =
-            nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(p[3], p[4], p[5], p[6]));
-        // A free joint's angular velocity is in the body's own frame.
-        let omega = quat * nalgebra::Vector3::new(v[3], v[4], v[5]);
-        Ok(TrajectoryRow {
+        let [pos, vel, omega] = scene.ball_joint_state(ball);
+        TrajectoryRow {
             t: scene.sim.time(),
-            pos: [p[0], p[1], p[2]],
-            vel: [v[0], v[1], v[2]],
+            pos: pos.into(),
+            vel: vel.into(),
             omega: omega.into(),
-        })
+        }
     }
 }
 

@@ -403,6 +403,22 @@ impl Scene {
         self.sim.body_quat(self.ids.balls[i].body) * self.ball_local_spin(i)
     }
 
+    /// Ball `i`'s centre, linear and angular velocity (world frame), read
+    /// from its free joint: right after a step, where the derived `xpos`
+    /// and `xquat` are still the step's start until the next `mj_forward`.
+    pub fn ball_joint_state(&self, i: usize) -> [nalgebra::Vector3<f64>; 3] {
+        let pa = self.sim.model().joint_qpos_adr(self.ids.balls[i].joint);
+        let p = &self.sim.qpos()[pa..pa + 7];
+        let quat =
+            nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(p[3], p[4], p[5], p[6]));
+        let v = self.ball_qvel(i);
+        [
+            nalgebra::Vector3::new(p[0], p[1], p[2]),
+            nalgebra::Vector3::new(v[0], v[1], v[2]),
+            quat * self.ball_local_spin(i),
+        ]
+    }
+
     /// Ball `i`'s free joint's velocities: linear (world frame), then
     /// angular (the ball's frame).
     fn ball_qvel(&self, i: usize) -> &[f64] {
