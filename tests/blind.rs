@@ -7,6 +7,7 @@ mod common;
 use beerpong::brain::ballistics::{BallState, FlightModel};
 use beerpong::brain::knowledge;
 use beerpong::brain::throw::Planner;
+use beerpong::harness::landing::Descent;
 use beerpong::harness::play::{self, PlayReport, TrajectoryRow};
 use beerpong::plant::{BallKind, Scene};
 use beerpong::world::World;
@@ -114,10 +115,25 @@ fn a_cup_moved_in_the_world_only_is_seen_by_the_camera_and_hit() {
     assert!((moved - told - Vector3::new(-0.10, 0.0, 0.0)).norm() < 1e-9);
     let r = episode(&dir.path().join("scene_pingpong.xml"), kind, 22, 0);
     // The robot was told the cup is 10 cm farther; its camera finds it where
-    // it is, and the ball comes down on the real rim. The world scores it.
+    // it is, aims there, and the ball comes down where it aimed. The world
+    // scores it. (The aim is the seen rim moved past its centre and, on a
+    // first throw, by the mean of the landings over the hand's let-go
+    // cycle: 1-2 cm from the centre, against the told cup's 10 cm.)
     let c = crossing(&r.trajectory, told.z);
-    assert!((c - moved).xy().norm() < 0.01, "{c:?} vs moved {moved:?}");
-    assert!((r.miss_m - (c - moved).xy().norm()).abs() < 1e-9);
+    let aimed = Vector3::from(r.aimed_m.unwrap());
+    assert!((c - aimed).xy().norm() < 0.01, "{c:?} vs aimed {aimed:?}");
+    assert!(
+        (aimed - moved).xy().norm() < 0.025,
+        "aimed {aimed:?} vs moved {moved:?}"
+    );
+    // The referee's crossing (the free flight's, through a front-rim touch
+    // on the way down) from the true rim: the moved one.
+    let mut descent = Descent::new(Vector3::new(0.0, 0.0, -9.81));
+    for w in r.trajectory.windows(2) {
+        descent.note(&w[0].pos.into(), &w[1].pos.into(), moved.z, w[1].t - w[0].t);
+    }
+    let [x, y] = descent.crossing().unwrap();
+    assert!((r.miss_m - (x - moved.x).hypot(y - moved.y)).abs() < 1e-9);
     assert!(
         r.hit && r.landed_cup == Some(0),
         "{:?} {:.4}",

@@ -159,3 +159,57 @@ fn a_ball_bouncing_through_the_rack_moves_as_it_would_without_the_exclusions() {
     }
     assert!(most > 0, "the ball never touched a cup: the test shows nothing");
 }
+
+#[test]
+fn the_cups_are_massless_and_a_ball_in_the_rack_moves_as_with_their_masses() {
+    // The world sets the masses of its fixed bodies to zero (MuJoCo 2.2
+    // would work out the air's nil force on each at every evaluation); the
+    // reference puts the compiled masses back. Every step must agree bit
+    // for bit, through a ping-pong ball's bounces on the rims.
+    let layout = Layout::new(Table::Regulation, Rack::Ten);
+    let load = || beerpong::plant::world_model(BallKind::Pingpong, layout).unwrap();
+    let compiled = load();
+    let fixed = compiled.fixed_trees();
+    let cups: Vec<_> = (0..10)
+        .map(|k| compiled.body(&format!("cup{k}")).unwrap())
+        .collect();
+    assert_eq!(fixed, cups, "the fixed trees are the cups, and only they");
+    assert!(cups.iter().all(|&c| compiled.body_mass(c) > 0.0));
+    let mut scenes = [
+        Scene::from_model(load(), BallKind::Pingpong).unwrap(),
+        Scene::from_model(load(), BallKind::Pingpong).unwrap(),
+    ];
+    for &c in &cups {
+        assert_eq!(scenes[0].sim.model().body_mass(c), 0.0);
+        let (mass, inertia) = (compiled.body_mass(c), compiled.body_inertia(c));
+        scenes[1]
+            .sim
+            .model_values()
+            .set_body_inertial(c, mass, inertia)
+            .unwrap();
+    }
+    for s in &mut scenes {
+        s.sim.set_constants().unwrap();
+    }
+    let rim = layout.spots()[4];
+    for s in &mut scenes {
+        s.place_ball(0, nalgebra::Vector3::new(rim[0] - 0.3, rim[1] + 0.02, 0.35))
+            .unwrap();
+        s.set_ball_velocity(0, nalgebra::Vector3::new(1.5, 0.0, 0.0));
+    }
+    let mut touched = false;
+    for _ in 0..1500 {
+        for s in &mut scenes {
+            s.sim.step().unwrap();
+        }
+        assert_eq!(scenes[0].sim.qpos(), scenes[1].sim.qpos());
+        assert_eq!(scenes[0].sim.qvel(), scenes[1].sim.qvel());
+        let m = scenes[0].sim.model();
+        touched |= scenes[0].sim.contact_geoms().iter().any(|(a, b)| {
+            [a, b]
+                .iter()
+                .any(|g| m.name(**g).is_some_and(|n| n.starts_with("cup")))
+        });
+    }
+    assert!(touched, "the ball never touched a cup: the test shows nothing");
+}

@@ -38,15 +38,15 @@ pub struct LetGo {
 }
 
 impl LetGo {
-    /// The believed lateness (s): the median of the estimates, 0 (the
-    /// nominal) before any.
-    pub fn lateness(&self) -> f64 {
+    /// The believed lateness (s): the median of the estimates, `None`
+    /// before any.
+    pub fn lateness(&self) -> Option<f64> {
         let mut s = self.samples.clone();
         s.sort_by(f64::total_cmp);
         match s.len() {
-            0 => 0.0,
-            n if n % 2 == 1 => s[n / 2],
-            n => 0.5 * (s[n / 2 - 1] + s[n / 2]),
+            0 => None,
+            n if n % 2 == 1 => Some(s[n / 2]),
+            n => Some(0.5 * (s[n / 2 - 1] + s[n / 2])),
         }
     }
 
@@ -428,12 +428,12 @@ mod tests {
     }
 
     #[test]
-    fn the_belief_is_the_median_and_nominal_before_any_throw() {
+    fn the_belief_is_the_median_and_none_before_any_throw() {
         let mut l = LetGo::default();
-        assert_eq!(l.lateness(), 0.0);
+        assert_eq!(l.lateness(), None);
         for x in [0.004, 0.03, 0.005] {
             l.learn(x);
         }
-        assert_eq!(l.lateness(), 0.005);
+        assert_eq!(l.lateness(), Some(0.005));
     }
 }

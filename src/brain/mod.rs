@@ -374,7 +374,7 @@ impl<T: ThrowPlanner> Player<T> {
             cups,
             other_ball: others.first().copied(),
             latency_ticks,
-            let_go_late: 0.0,
+            let_go_late: None,
             lift: Some(plan.lift),
         })
     }
@@ -664,12 +664,12 @@ impl<T: ThrowPlanner> Player<T> {
         belief: &Belief,
         log: &mut BrainLog,
     ) -> ([f64; 2], observe::SeenFlight) {
-        let earliest = -belief.let_go_late;
+        let earliest = -belief.expected_let_go_late();
         let (w, late) = self.read_let_go(camera, w, (let_go, earliest), aimed.z, log);
         let (seen, mut how) = (w.landing, w.how);
         match late {
             Some(l) => {
-                let absolute = belief.let_go_late + l.late;
+                let absolute = belief.expected_let_go_late() + l.late;
                 log::info!("the hand let go {:.1} ms late", absolute * 1e3);
                 log.let_go.learn(absolute);
                 how.let_go_late_s = Some(absolute);

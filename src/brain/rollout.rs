@@ -93,7 +93,7 @@ impl Imagination {
         let from = SwingFrom {
             memory,
             tick: 1,
-            let_go_late: belief.let_go_late + late,
+            let_go_late: belief.expected_let_go_late() + late,
         };
         self.swing_on(from, swing, finger_lead, rim_z)
     }
@@ -144,7 +144,7 @@ impl Imagination {
             let from = SwingFrom {
                 memory: memory.clone(),
                 tick: shared + 1,
-                let_go_late: belief.let_go_late + late,
+                let_go_late: belief.expected_let_go_late() + late,
             };
             flights.push(self.swing_on(from, swing, finger_lead, rim_z)?.1);
         }
@@ -156,7 +156,7 @@ impl Imagination {
     /// latency, then the imagined hand its own (a tick's margin).
     fn shared_until(&self, swing: &Swing, finger_lead: f64, belief: &Belief, earliest: f64) -> usize {
         let open = swing.fingers_open_at(finger_lead);
-        let let_go = self.twin.let_go_ticks(belief.let_go_late + earliest);
+        let let_go = self.twin.let_go_ticks(belief.expected_let_go_late() + earliest);
         let first_free = open + belief.latency_ticks + let_go;
         first_free.saturating_sub(3).min(swing.to_release())
     }

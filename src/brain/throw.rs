@@ -205,6 +205,17 @@ impl Default for ThrowConfig {
     }
 }
 
+/// The lateness (s) a hand of unknown lateness may let go with, the
+/// Jaco's 0-10 ms cycle, and the weights of their landings in its mean
+/// (the trapezoid rule over the cycle, uniform in it).
+pub const UNKNOWN_LET_GO: [(f64, f64); 5] = [
+    (0.0, 0.125),
+    (0.0025, 0.25),
+    (0.005, 0.25),
+    (0.0075, 0.25),
+    (0.010, 0.125),
+];
+
 /// A swing: rest at `wind_up`, constant acceleration to the release state,
 /// constant deceleration to rest after it; the base may turn a little
 /// further on the way (`aim`: the aim's correction once the arm is wound up).
@@ -402,12 +413,20 @@ pub struct Belief {
     /// The command latency it measured (control ticks).
     pub latency_ticks: usize,
     /// How late (s) it believes its hand lets go after the gripper's
-    /// nominal latency (learned from watched throws; 0 before any).
-    pub let_go_late: f64,
+    /// nominal latency, learned from watched throws: `None` before any.
+    pub let_go_late: Option<f64>,
     /// The pick's lift, if it is still to be made: the hand lifts the ball
     /// off the table on its way to the wind-up, turning towards it before
     /// it stops (the lift blended into the wind-up).
     pub lift: Option<Joints>,
+}
+
+impl Belief {
+    /// The lateness (s) an imagined hand lets go with: what the watched
+    /// throws say, the nominal (0) before any.
+    pub fn expected_let_go_late(&self) -> f64 {
+        self.let_go_late.unwrap_or(0.0)
+    }
 }
 
 /// The planned throw.
@@ -706,17 +725,27 @@ fn late_probes(
     Ok(probes)
 }
 
-/// The fingers' lead for a swing: the nominal latency plus the lateness
-/// believed, less the margin (the twin's hand, late by the whole belief,
-/// then lets go that margin after the release instant). Less than the
-/// nominal where less than the margin is believed: the world's arm is not
-/// the twin's (its servos' gains differ by up to 10 %, so it reaches the
-/// release speed a little later or sooner), and a hand that lets go on
-/// the instant had its ball pushed 2-5 cm aside at back cups, throw after
-/// throw (seed-table games with a hand 0.1-0.3 ms late; these had cleared
-/// in 15-16 throws, and clear in 10 with the margin).
+/// The fingers' lead for a swing: once a lateness is read, the nominal
+/// latency plus that lateness, less the margin (the twin's hand, late by
+/// the whole belief, then lets go that margin after the release instant).
+/// Less than the nominal where less than the margin is read: the world's
+/// arm is not the twin's (its servos' gains differ by up to 10 %, so it
+/// reaches the release speed a little later or sooner), and a hand that
+/// let go on the instant had its ball pushed 2-5 cm aside at back cups,
+/// throw after throw (seed-table games with a hand 0.1-0.3 ms late; these
+/// had cleared in 15-16 throws, and clear in 10 with the margin).
+///
+/// Before any reading, the nominal lead: the hand is then late by anything
+/// in the Jaco's 10 ms cycle, 5 ms on average, so the margin is there but
+/// for the earliest fifth; with it besides, a hand 9-10 ms late let go
+/// 11-12 ms into the arm's braking and fell short onto the front rim
+/// (seed-ball first throws 188/200 with the margin, 200/200 without, the
+/// same seeds; those 9-10 ms late 5/16 against 16/16).
 fn finger_lead(cfg: &ThrowConfig, belief: &Belief) -> f64 {
-    cfg.finger_lead + belief.let_go_late - cfg.let_go_margin
+    match belief.let_go_late {
+        Some(late) => cfg.finger_lead + late - cfg.let_go_margin,
+        None => cfg.finger_lead,
+    }
 }
 
 /// Which planner throws.
@@ -849,7 +878,10 @@ fn plan_with(
     let mut aiming = Aiming::new(runner, ball, cup, belief, cfg, shape);
     let scale = aiming.stage_one()?;
     let first = aiming.swing_for(scale, aim)?;
-    let refined = aiming.refine(imagination, runner, first, scale, aim)?;
+    let mut refined = aiming.refine(imagination, runner, first, scale, aim)?;
+    if belief.let_go_late.is_none() {
+        refined = aiming.aim_for_any_let_go(imagination, runner, refined)?;
+    }
     let s = nominal_release(&refined.swing, belief);
     Ok(ThrowPlan {
         cup,
@@ -1156,6 +1188,77 @@ impl<'a> Aiming<'a> {
         })
     }
 
+    /// Before any let-go is read, the hand lets go anywhere in the Jaco's
+    /// 10 ms cycle, and the landing moves with it: longer while the arm
+    /// still gains speed, shorter once it brakes (seed ball: 10 mm longer
+    /// 2-6 ms late than on time, 9 mm shorter 9-10 ms late). So the swing
+    /// is refined again for its landings over the cycle
+    /// ([`UNKNOWN_LET_GO`]) to come down, on average, where `refined`'s
+    /// on-time one was aimed; the plan's aim point becomes where an
+    /// on-time hand then lands. `refined` as it is where a probe does not
+    /// let go or come down.
+    fn aim_for_any_let_go(
+        &mut self,
+        imagination: &mut Imagination,
+        runner: &Runner,
+        refined: Refined,
+    ) -> Result<Refined> {
+        let lead = finger_lead(self.cfg, self.belief);
+        let lates: Vec<f64> = UNKNOWN_LET_GO.iter().map(|(late, _)| *late).collect();
+        let flights = imagination.let_go_at(runner, self.belief, &refined.swing, lead, self.rim.z, &lates)?;
+        let dir = self.axes().0;
+        let along = |f: &Option<ImaginedFlight>| -> Option<f64> {
+            let start = f.as_ref()?.start_state()?;
+            let (c, _) = self.flight.cross_descending(&start, self.rim.z, self.dt, 3.0)?;
+            Some((c.pos - self.rim).dot(&dir))
+        };
+        let landings: Option<Vec<f64>> = flights.iter().map(along).collect();
+        let (Some(landings), Some(own)) = (landings, along(&refined.imagined)) else {
+            return Ok(refined);
+        };
+        let mean: f64 = UNKNOWN_LET_GO
+            .iter()
+            .zip(&landings)
+            .map(|((_, w), l)| w * l)
+            .sum();
+        let shift = mean - own;
+        log::debug!(
+            "landings over the let-go cycle: {landings:?} (own {own:.4}), shifting the aim {:.4} m",
+            -shift
+        );
+        let on_time_aim = self.rim;
+        self.rim -= dir * shift;
+        match self.refine_from(imagination, runner, &refined, own + shift) {
+            Ok(again) => Ok(Refined {
+                rollouts: refined.rollouts + again.rollouts + lates.len(),
+                ..again
+            }),
+            // The mean's aim lies past the fastest swing (a cup at the edge
+            // of reach, where the landings over the cycle fall short of the
+            // on-time one): the on-time hand's throw, the most it can do.
+            Err(Error::OutOfReach { .. }) => {
+                self.rim = on_time_aim;
+                Ok(refined)
+            }
+            Err(e) => Err(e),
+        }
+    }
+
+    /// [`Self::refine`] again from `refined`'s swing, which lands `along`
+    /// past the aim now: its first swing is a Newton step from there.
+    fn refine_from(
+        &self,
+        imagination: &mut Imagination,
+        runner: &Runner,
+        refined: &Refined,
+        along: f64,
+    ) -> Result<Refined> {
+        let mut anchor = Anchor::of(&refined.swing, refined.aim_offset);
+        let scale = refined.scale - along / self.slope(&anchor, refined.scale)?;
+        let first = self.swing_near(&mut anchor, scale.min(1.0), refined.aim_offset)?;
+        self.refine(imagination, runner, first, scale, refined.aim_offset)
+    }
+
     /// The swing at `scale` and `aim_offset` from `anchor`'s wind-up, or,
     /// where that would break a limit (a long swing's first rollout can be
     /// centimetres to the side, and turning the base that much further on
@@ -1324,7 +1427,7 @@ mod tests {
     use crate::brain::twin::TwinStart;
     use crate::io::{Body, Command, Observation};
 
-    fn believing(late: f64) -> Belief {
+    fn believing(late: Option<f64>) -> Belief {
         Belief {
             ball_in_ee: Vector3::zeros(),
             cups: Vec::new(),
@@ -1336,16 +1439,19 @@ mod tests {
     }
 
     #[test]
-    fn the_fingers_open_by_what_is_believed_less_the_margin() {
+    fn the_fingers_open_by_what_is_read_less_the_margin() {
         let cfg = ThrowConfig::default();
-        // Nothing learned: the margin later than the nominal lead, so that
-        // a hand on time lets go the margin after the release instant.
-        let lead = finger_lead(&cfg, &believing(0.0));
+        // Nothing read yet: the nominal lead (the unknown hand is late by
+        // 5 ms on average).
+        assert_eq!(finger_lead(&cfg, &believing(None)), cfg.finger_lead);
+        // Read on time: the margin later than the nominal lead, so that a
+        // hand on time lets go the margin after the release instant.
+        let lead = finger_lead(&cfg, &believing(Some(0.0)));
         assert!(
             (lead - (cfg.finger_lead - let_go::MARGIN)).abs() < 1e-12,
             "{lead}"
         );
-        let lead = finger_lead(&cfg, &believing(0.006));
+        let lead = finger_lead(&cfg, &believing(Some(0.006)));
         assert!(
             (lead - cfg.finger_lead - (0.006 - let_go::MARGIN)).abs() < 1e-12,
             "{lead}"
@@ -1354,7 +1460,7 @@ mod tests {
             let_go_margin: 0.0,
             ..ThrowConfig::default()
         };
-        let lead = finger_lead(&on_the_instant, &believing(0.006));
+        let lead = finger_lead(&on_the_instant, &believing(Some(0.006)));
         assert!((lead - cfg.finger_lead - 0.006).abs() < 1e-12, "{lead}");
     }
 
@@ -1367,8 +1473,8 @@ mod tests {
             ball_in_ee: kinematics::grip_in_ee(),
             cups: knowledge.rack.clone(),
             latency_ticks: 8,
-            let_go_late: 0.003,
-            ..believing(0.0)
+            let_go_late: Some(0.003),
+            ..believing(None)
         };
         let mut body = Twin::load(ball)?;
         let parked = Observation {

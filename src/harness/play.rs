@@ -46,6 +46,12 @@ pub struct PlayReport {
     pub hit: bool,
     pub landed_cup: Option<usize>,
     pub miss_m: f64,
+    /// The miss split along the throw (the horizontal line from the
+    /// release to the rim's centre; + long) and across it (+ to the
+    /// thrower's left), m; absent if the ball never came down through the
+    /// rims' height.
+    pub miss_along_m: Option<f64>,
+    pub miss_across_m: Option<f64>,
     pub release: Release,
     pub peak_joint_speed_frac: [f64; 6],
     pub sim_time_s: f64,
@@ -62,6 +68,12 @@ pub struct PlayReport {
     /// Planning: rollouts used and the miss they predicted (m).
     pub rollouts: usize,
     pub predicted_miss_m: f64,
+    /// The point the throw was aimed at, where the brain expected an
+    /// on-time hand's ball to come down through the rim's height: the rim
+    /// centre it believed, moved past it into the clean window and, before
+    /// any let-go was read, by the landings' mean over the hand's cycle
+    /// (`brain::throw`). Absent if it did not throw.
+    pub aimed_m: Option<[f64; 3]>,
     /// The world's parameters drawn for this episode (absent when nominal).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub world: Option<WorldDraw>,
@@ -196,6 +208,8 @@ pub fn play(
         hit: score.landed == Some(target),
         landed_cup: score.landed,
         miss_m: score.miss,
+        miss_along_m: score.along_across.map(|m| m[0]),
+        miss_across_m: score.along_across.map(|m| m[1]),
         release: release_of(&flight, &log),
         peak_joint_speed_frac: log.tracking.peak_speed_fraction,
         sim_time_s: world.truth().sim.time(),
@@ -212,6 +226,7 @@ pub fn play(
             .unwrap_or(0.0),
         rollouts: log.throw.as_ref().map_or(0, |t| t.rollouts),
         predicted_miss_m: log.throw.as_ref().map_or(f64::NAN, |t| t.predicted_miss),
+        aimed_m: log.throw.as_ref().map(|t| t.aim_point.into()),
         world: world.drawn().cloned(),
         trajectory: flight,
         planned_spin: log
@@ -248,6 +263,8 @@ fn follow_the_ball(watched: &mut Watched) -> Result<()> {
 struct Score {
     landed: Option<usize>,
     miss: f64,
+    /// The crossing's miss along the throw and across it (m).
+    along_across: Option<[f64; 2]>,
 }
 
 /// Where the ball came to rest, and its miss at the target's rim height:
@@ -268,7 +285,24 @@ fn score(world: &World, target: usize, flight: &[TrajectoryRow]) -> Score {
         (None, Some(p)) => (p - rim).xy().norm(),
         (None, None) => f64::INFINITY,
     };
-    Score { landed, miss }
+    let along_across = descent
+        .crossing()
+        .zip(flight.first())
+        .map(|([x, y], release)| along_and_across([x - rim.x, y - rim.y], release.pos, &rim));
+    Score {
+        landed,
+        miss,
+        along_across,
+    }
+}
+
+/// A horizontal miss `d` (m) split along the throw from `release` to `rim`
+/// (+ long) and across it (+ left).
+fn along_and_across(d: [f64; 2], release: [f64; 3], rim: &Vector3<f64>) -> [f64; 2] {
+    let (ax, ay) = (rim.x - release[0], rim.y - release[1]);
+    let n = ax.hypot(ay);
+    let (ux, uy) = (ax / n, ay / n);
+    [d[0] * ux + d[1] * uy, -d[0] * uy + d[1] * ux]
 }
 
 /// The release as it happened: the flight's first row is the release step.
@@ -292,4 +326,24 @@ fn release_of(flight: &[TrajectoryRow], log: &BrainLog) -> Release {
 pub fn episode(world: &mut World, planner: Planner, seed: u64, target: usize) -> Result<PlayReport> {
     let mut brain = crate::brain::player(world.ball_kind(), world.truth().layout, planner)?;
     play(world, brain.as_mut(), planner, seed, target, None)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_miss_is_split_along_the_throw_and_across_it() {
+        // Thrown along +y from the origin: 3 cm past the rim is long, 1 cm
+        // towards -x is the thrower's left.
+        let rim = Vector3::new(0.0, 2.0, 0.1);
+        let [along, across] = along_and_across([-0.01, 0.03], [0.0, 0.0, 0.7], &rim);
+        assert!((along - 0.03).abs() < 1e-12, "{along}");
+        assert!((across - 0.01).abs() < 1e-12, "{across}");
+        // Short and to the right, thrown along +x.
+        let rim = Vector3::new(1.5, 0.0, 0.1);
+        let [along, across] = along_and_across([-0.02, -0.005], [0.0, 0.0, 0.7], &rim);
+        assert!((along + 0.02).abs() < 1e-12, "{along}");
+        assert!((across + 0.005).abs() < 1e-12, "{across}");
+    }
 }

@@ -34,6 +34,12 @@ pub struct EpisodeLine {
     pub hit: Option<bool>,
     pub landed_cup: Option<usize>,
     pub miss_m: Option<f64>,
+    /// The miss along the throw (+ long) and across it (+ left), m
+    /// (absent in lines written before they were recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub miss_along_m: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub miss_across_m: Option<f64>,
     pub wall_time_s: Option<f64>,
     pub sim_time_s: Option<f64>,
     #[serde(default)]
@@ -61,6 +67,8 @@ impl EpisodeLine {
             hit: Some(r.hit),
             landed_cup: r.landed_cup,
             miss_m: Some(r.miss_m),
+            miss_along_m: r.miss_along_m,
+            miss_across_m: r.miss_across_m,
             wall_time_s: Some(r.wall_time_s),
             sim_time_s: Some(r.sim_time_s),
             step_share: Some(r.step_share),
@@ -203,6 +211,8 @@ pub fn run(
                 hit: None,
                 landed_cup: None,
                 miss_m: None,
+                miss_along_m: None,
+                miss_across_m: None,
                 wall_time_s: None,
                 sim_time_s: None,
                 step_share: None,
@@ -345,6 +355,8 @@ mod tests {
             hit: Some(hit),
             landed_cup: hit.then_some(index % SEED_RACK_CUPS),
             miss_m: Some(0.01),
+            miss_along_m: Some(-0.01),
+            miss_across_m: Some(0.0),
             wall_time_s: Some(1.0),
             sim_time_s: Some(4.0),
             step_share: Some(0.5),

@@ -254,6 +254,8 @@ arrays! {
     cam_pos: f64 [ncam x 3],
     cam_quat: f64 [ncam x 4],
     body_parentid: i32 [nbody x 1],
+    body_rootid: i32 [nbody x 1],
+    body_dofnum: i32 [nbody x 1],
     body_mass: f64 [nbody x 1],
     body_subtreemass: f64 [nbody x 1],
     body_inertia: f64 [nbody x 3],
@@ -685,6 +687,17 @@ impl Model {
     pub fn body_inertia(&self, b: BodyId) -> [f64; 3] {
         let s = row(self.arrays().body_inertia(), b.index(), 3);
         [s[0], s[1], s[2]]
+    }
+    /// The bodies of the kinematic trees that have no degree of freedom:
+    /// fixed to the world, they never move.
+    pub fn fixed_trees(&self) -> Vec<BodyId> {
+        let a = self.arrays();
+        let (roots, dofs) = (a.body_rootid(), a.body_dofnum());
+        let moving = |root: i32| roots.iter().zip(dofs).any(|(&r, &n)| r == root && n > 0);
+        (1..self.nbody())
+            .filter(|&b| !moving(roots[b]))
+            .map(BodyId::from_index)
+            .collect()
     }
     /// Total mass of the subtree rooted at a body.
     pub fn subtree_mass(&self, b: BodyId) -> f64 {

@@ -191,6 +191,21 @@ pub fn world_model(ball_kind: BallKind, layout: crate::layout::Layout) -> Result
     equipment::load(&source, ball_kind, layout, equipment::Side::World)
 }
 
+/// Sets the masses of the bodies that never move (the cups) to zero.
+/// MuJoCo 2.2 computes the air's force on every body with mass, moving or
+/// not (its inertia-box model: the body's velocity and a Jacobian product
+/// at every force evaluation, four a step under RK4); on a fixed body that
+/// force is nil and acts on no joint, and a fixed tree's masses enter no
+/// other computation of the steps. So the world steps bit for bit as with
+/// its cups' masses (`tests/equipment.rs`), without the six or ten cups'
+/// air.
+fn massless_fixed_trees(model: &mut crate::mujoco::Model) -> Result<()> {
+    for body in model.fixed_trees() {
+        model.set_body_inertial(body, 0.0, [0.0; 3])?;
+    }
+    Ok(())
+}
+
 /// Collision masks of a free ball and of a held one (see `mjcf/common.xml`).
 const BALL_FREE_MASK: (i32, i32) = (1, 3);
 const BALL_HELD_MASK: (i32, i32) = (1, 1);
@@ -215,7 +230,8 @@ impl Scene {
     }
 
     /// A scene of a loaded model that follows the stock scene's naming.
-    pub fn from_model(model: crate::mujoco::Model, ball_kind: BallKind) -> Result<Scene> {
+    pub fn from_model(mut model: crate::mujoco::Model, ball_kind: BallKind) -> Result<Scene> {
+        massless_fixed_trees(&mut model)?;
         let sim = Simulation::new(model)?;
         let ids = SceneIds::lookup(sim.model())?;
         let nominal = crate::world::uncertainty::Nominal::of(sim.model(), &ids);
