@@ -4,7 +4,10 @@
 #    wall time its world spent stepping (the same episode's steps, timed in
 #    the same process: `world_step_s`);
 #  - `sweep --jobs 2` against `--jobs 1` on the same episodes (the ideal is
-#    the number of free cores);
+#    the number of free cores), 4 x EPISODES of them: the last episode of a
+#    sweep runs alone while the other worker idles, half an episode's time
+#    on average, which a short sweep feels and a long one does not (print
+#    both: the first 2 x EPISODES of each are timed too);
 #  - the robot's pick-to-release cycle (simulated s) against TossingBot's
 #    7.2 s a cycle.
 # Usage: benches/throughput.sh [EPISODES]   (default 10)
@@ -32,16 +35,20 @@ print(f"brain overhead (episode wall / its world's stepping): median {statistics
 print(f"pick-to-release cycle: median {statistics.median(cycle):.2f} s simulated; "
       f"TossingBot 7.2 s: {7.2 / statistics.median(cycle):.2f}x its rate")
 PY
-for jobs in 1 2; do
-  start=$(date +%s.%N)
-  "$bin" sweep --episodes $((2 * n)) --jobs "$jobs" --world realistic --out "$tmp/sweep_$jobs.jsonl" > /dev/null
-  end=$(date +%s.%N)
-  echo "$jobs $start $end" >> "$tmp/sweeps"
+for size in $((2 * n)) $((4 * n)); do
+  for jobs in 1 2; do
+    start=$(date +%s.%N)
+    "$bin" sweep --episodes "$size" --jobs "$jobs" --world realistic --out "$tmp/sweep_${size}_$jobs.jsonl" > /dev/null
+    end=$(date +%s.%N)
+    echo "$size $jobs $start $end" >> "$tmp/sweeps"
+  done
 done
-python3 - "$tmp/sweeps" "$((2 * n))" "$(nproc)" <<'PY'
+python3 - "$tmp/sweeps" "$(nproc)" <<'PY'
 import sys
 rows = [l.split() for l in open(sys.argv[1])]
-t = {int(j): float(e) - float(s) for j, s, e in rows}
-print(f"sweep of {sys.argv[2]} episodes: --jobs 1 {t[1]:.1f} s, --jobs 2 {t[2]:.1f} s: "
-      f"{t[1] / t[2]:.2f}x on {sys.argv[3]} cores (goal >= 1.9x; the other load on the machine counts)")
+t = {(int(n), int(j)): float(e) - float(s) for n, j, s, e in rows}
+for n in sorted({n for n, _ in t}):
+    a, b = t[(n, 1)], t[(n, 2)]
+    print(f"sweep of {n} episodes: --jobs 1 {a:.1f} s, --jobs 2 {b:.1f} s: "
+          f"{a / b:.2f}x on {sys.argv[2]} cores (goal >= 1.9x; the other load on the machine counts)")
 PY

@@ -5,7 +5,7 @@
 use beerpong::Error;
 use beerpong::mujoco::Simulation;
 use beerpong::plant::{BallKind, SEED_RACK_CUPS, Scene};
-use beerpong::world::scoring::cup_containing;
+use beerpong::world::scoring::{cup_containing, cup_holding};
 use nalgebra::Vector3;
 
 const G: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
@@ -156,6 +156,67 @@ fn a_ball_dropped_above_a_cup_comes_to_rest_inside_it() {
             );
             assert!(ball_speed(&scene, 0) < 0.01, "{kind:?} cup {k}: still moving");
         }
+    }
+}
+
+#[test]
+fn a_cup_that_holds_a_ball_for_good_keeps_it() {
+    // Balls dropped into the front cup at speeds and angles that rattle
+    // them off the walls; a fast ping-pong ball bounces out. Once a cup is
+    // called holding one for good, it stays inside for the rest of the 3 s,
+    // and most were called before they rested.
+    let (mut held, mut called_moving) = (0, 0);
+    let shots = [
+        (0.0, 0.6, -1.5),
+        (-0.02, 0.5, -1.0),
+        (0.0, 0.0, -2.5),
+        (0.01, -0.8, -2.0),
+    ];
+    for kind in [BallKind::Seed, BallKind::Pingpong] {
+        for (dx, vx, vz) in shots {
+            let mut scene = Scene::load(kind).unwrap();
+            let rim = scene.sim.site_pose(scene.ids.cups[0].rim).translation.vector;
+            scene.place_ball(0, rim + Vector3::new(dx, 0.01, 0.08)).unwrap();
+            scene.set_ball_velocity(0, Vector3::new(vx, 0.0, vz));
+            assert_eq!(cup_holding(&scene, 0), None, "{kind:?}: above the rim");
+            let mut holding = None;
+            for _ in 0..3000 {
+                scene.sim.step().unwrap();
+                match holding {
+                    None => {
+                        holding = cup_holding(&scene, 0);
+                        called_moving += usize::from(holding.is_some() && ball_speed(&scene, 0) > 0.01);
+                    }
+                    Some(k) => {
+                        let p = scene.ball_joint_state(0)[0];
+                        assert_eq!(
+                            cup_containing(&scene, &p),
+                            Some(k),
+                            "{kind:?} {dx} {vx} {vz}: left at {p:?}"
+                        );
+                    }
+                }
+            }
+            held += usize::from(holding.is_some());
+        }
+    }
+    assert!(held >= 6, "{held} of 8 held: the test shows little");
+    assert!(
+        called_moving >= 4,
+        "called before the ball rested in {called_moving} of {held}"
+    );
+}
+
+#[test]
+fn a_ball_moving_up_fast_enough_to_leave_is_not_held() {
+    for kind in [BallKind::Seed, BallKind::Pingpong] {
+        let mut scene = Scene::load(kind).unwrap();
+        let rim = scene.sim.site_pose(scene.ids.cups[0].rim).translation.vector;
+        scene.place_ball(0, rim - Vector3::new(0.0, 0.0, 0.05)).unwrap();
+        assert_eq!(cup_holding(&scene, 0), Some(0), "{kind:?}: still inside");
+        // Enough to climb 5 cm, not twice that: not held.
+        scene.set_ball_velocity(0, Vector3::new(0.0, 0.0, (2.0 * 9.81 * 0.06_f64).sqrt()));
+        assert_eq!(cup_holding(&scene, 0), None, "{kind:?}: on its way out");
     }
 }
 

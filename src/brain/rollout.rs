@@ -12,7 +12,7 @@
 use crate::brain::control::JointController;
 use crate::brain::kinematics::Joints;
 use crate::brain::runner::{FINGERS_OPEN, Memory, Runner};
-use crate::brain::throw::{Belief, Swing, accelerate, follow_through, wind_up};
+use crate::brain::throw::{Belief, Swing, accelerate, follow_through_until, wind_up};
 use crate::brain::timeline::Phase;
 use crate::brain::twin::{ImaginedFlight, Twin, TwinSnapshot, TwinStart};
 use crate::error::Result;
@@ -105,12 +105,17 @@ impl Imagination {
     fn swing_on(&mut self, from: SwingFrom, swing: &Swing, finger_lead: f64, rim_z: f64) -> Result<Outcome> {
         let twin = &mut self.twin;
         twin.expect_let_go_late(from.let_go_late);
-        let mut r = Runner::resume(twin, from.memory);
-        if from.tick == 1 {
-            r.enter(Phase::Swing);
-        }
-        accelerate(&mut r, swing, finger_lead, from.tick..=swing.to_release())?;
-        let released = follow_through(&mut r, swing)?;
+        let clear = std::cell::Cell::new(false);
+        let released = {
+            let mut watching = twin.watching(&clear);
+            let mut r = Runner::resume(&mut watching, from.memory);
+            if from.tick == 1 {
+                r.enter(Phase::Swing);
+            }
+            accelerate(&mut r, swing, finger_lead, from.tick..=swing.to_release())?;
+            // The brake only while the ball is within the hand's reach.
+            follow_through_until(&mut r, swing, || clear.get())?
+        };
         let crossing = twin.fly_to(rim_z, 3.0, &Command::hold(FINGERS_OPEN))?;
         Ok((crossing, twin.flight_since(released)))
     }

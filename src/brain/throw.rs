@@ -686,10 +686,23 @@ pub(crate) fn accelerate(
 /// From the release instant (now) on: the fingers open, the arm brakes to
 /// rest; returns the release instant.
 pub(crate) fn follow_through(runner: &mut Runner, swing: &Swing) -> Result<f64> {
+    follow_through_until(runner, swing, || false)
+}
+
+/// [`follow_through`], cut short once `done` says so (an imagined swing
+/// whose ball is out of the hand's reach).
+pub(crate) fn follow_through_until(
+    runner: &mut Runner,
+    swing: &Swing,
+    done: impl Fn() -> bool,
+) -> Result<f64> {
     let t_release = runner.sense().time;
     runner.enter(Phase::FollowThrough);
     runner.fingers = FINGERS_OPEN;
     for k in 1..=swing.decel_steps {
+        if done() {
+            return Ok(t_release);
+        }
         let (q, qd) = swing.decel(k);
         runner.tick(&q, &qd)?;
     }
@@ -1204,7 +1217,8 @@ impl<'a> Aiming<'a> {
         refined: Refined,
     ) -> Result<Refined> {
         let lead = finger_lead(self.cfg, self.belief);
-        let lates: Vec<f64> = UNKNOWN_LET_GO.iter().map(|(late, _)| *late).collect();
+        // The first, on time, is `refined`'s own flight.
+        let lates: Vec<f64> = UNKNOWN_LET_GO[1..].iter().map(|(late, _)| *late).collect();
         let flights = imagination.let_go_at(runner, self.belief, &refined.swing, lead, self.rim.z, &lates)?;
         let dir = self.axes().0;
         let along = |f: &Option<ImaginedFlight>| -> Option<f64> {
@@ -1212,10 +1226,14 @@ impl<'a> Aiming<'a> {
             let (c, _) = self.flight.cross_descending(&start, self.rim.z, self.dt, 3.0)?;
             Some((c.pos - self.rim).dot(&dir))
         };
-        let landings: Option<Vec<f64>> = flights.iter().map(along).collect();
-        let (Some(landings), Some(own)) = (landings, along(&refined.imagined)) else {
+        let landings: Option<Vec<f64>> = std::iter::once(&refined.imagined)
+            .chain(&flights)
+            .map(along)
+            .collect();
+        let Some(landings) = landings else {
             return Ok(refined);
         };
+        let own = landings[0];
         let mean: f64 = UNKNOWN_LET_GO
             .iter()
             .zip(&landings)

@@ -316,6 +316,43 @@ impl Twin {
     }
 }
 
+/// The twin as a body whose every step also notes (in `clear`) whether the
+/// imagined ball has flown out of the hand's reach: from then on only its
+/// flight matters, which the flight model goes on with
+/// ([`Twin::fly_to`]), and the rest of the arm's braking need not be
+/// imagined.
+pub struct Watching<'t> {
+    twin: &'t mut Twin,
+    clear: &'t std::cell::Cell<bool>,
+}
+
+impl Twin {
+    /// This twin, its steps noting in `clear` when the ball is out of reach.
+    pub fn watching<'t>(&'t mut self, clear: &'t std::cell::Cell<bool>) -> Watching<'t> {
+        Watching { twin: self, clear }
+    }
+}
+
+impl Body for Watching<'_> {
+    fn period(&self) -> f64 {
+        self.twin.period()
+    }
+
+    fn observe(&self) -> Observation {
+        self.twin.observe()
+    }
+
+    fn send(&mut self, command: &Command) -> Result<()> {
+        self.twin.send(command)?;
+        self.clear.set(self.twin.ball_clear_of_hand());
+        Ok(())
+    }
+
+    fn capture_window(&mut self, width: u32, height: u32, window: Window) -> Result<RgbImage> {
+        self.twin.capture_window(width, height, window)
+    }
+}
+
 /// A ball centre farther than this from the grip site touches no part of
 /// the hand: the fingertips reach about 6 cm around it (`mjcf/hand.xml`),
 /// plus the ball's radius (2.5 cm) and a margin.

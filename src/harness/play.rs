@@ -239,7 +239,8 @@ pub fn play(
 }
 
 /// After the brain is done: the arm holds still while the ball flies, until
-/// it rests (0.3 s below 1 cm/s), falls off the table or 5 s pass.
+/// a cup holds it for good ([`scoring::cup_holding`]), it rests (0.3 s
+/// below 1 cm/s), falls off the table or 5 s pass.
 fn follow_the_ball(watched: &mut Watched) -> Result<()> {
     let hold = Command::hold(crate::brain::runner::FINGERS_OPEN);
     let mut still = 0usize;
@@ -253,7 +254,10 @@ fn follow_the_ball(watched: &mut Watched) -> Result<()> {
         } else {
             0
         };
-        if still > 300 || row.pos[2] < -0.7 {
+        let held = watched
+            .released()
+            .and_then(|ball| scoring::cup_holding(watched.world().truth(), ball));
+        if still > 300 || row.pos[2] < -0.7 || held.is_some() {
             break;
         }
     }

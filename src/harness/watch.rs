@@ -70,6 +70,11 @@ impl<'w> Watched<'w> {
         self.ever_held
     }
 
+    /// The ball the hand let go, once it has.
+    pub fn released(&self) -> Option<usize> {
+        self.released
+    }
+
     /// The released ball's flight so far.
     pub fn flight(&self) -> &[TrajectoryRow] {
         &self.flight
