@@ -135,6 +135,22 @@ impl Imagination {
         rim_z: f64,
         lates: &[f64],
     ) -> Result<Vec<Option<ImaginedFlight>>> {
+        let outcomes = self.outcomes_at(runner, belief, swing, finger_lead, rim_z, lates)?;
+        Ok(outcomes.into_iter().map(|(_, flight)| flight).collect())
+    }
+
+    /// [`Self::let_go_at`]'s rollouts, each with where its ball comes down
+    /// through the rims' height: the one let go `late` 0 is bit for bit
+    /// [`Self::rollout`]'s.
+    pub fn outcomes_at(
+        &mut self,
+        runner: &Runner,
+        belief: &Belief,
+        swing: &Swing,
+        finger_lead: f64,
+        rim_z: f64,
+        lates: &[f64],
+    ) -> Result<Vec<Outcome>> {
         let earliest = lates.iter().copied().fold(f64::INFINITY, f64::min);
         let memory = self.wind_up(runner, belief, swing)?;
         let shared = self.shared_until(swing, finger_lead, belief, earliest);
@@ -143,7 +159,7 @@ impl Imagination {
         accelerate(&mut imagined, swing, finger_lead, 1..=shared)?;
         let memory = imagined.memory();
         let snapshot = self.twin.snapshot()?;
-        let mut flights = Vec::with_capacity(lates.len());
+        let mut outcomes = Vec::with_capacity(lates.len());
         for &late in lates {
             self.twin.restore(&snapshot)?;
             let from = SwingFrom {
@@ -151,9 +167,9 @@ impl Imagination {
                 tick: shared + 1,
                 let_go_late: belief.expected_let_go_late() + late,
             };
-            flights.push(self.swing_on(from, swing, finger_lead, rim_z)?.1);
+            outcomes.push(self.swing_on(from, swing, finger_lead, rim_z)?);
         }
-        Ok(flights)
+        Ok(outcomes)
     }
 
     /// The swing's last tick before any hand letting go `earliest` s after

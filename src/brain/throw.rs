@@ -22,7 +22,7 @@ use crate::brain::kinematics::{self, Joints};
 use crate::brain::knowledge;
 use crate::brain::let_go::{self, Probe};
 use crate::brain::limits::Limits;
-use crate::brain::rollout::Imagination;
+use crate::brain::rollout::{Imagination, Outcome};
 use crate::brain::runner::{FINGERS_OPEN, Runner};
 use crate::brain::timeline::Phase;
 use crate::brain::twin::{ImaginedFlight, Twin};
@@ -891,10 +891,33 @@ fn plan_with(
     let mut aiming = Aiming::new(runner, ball, cup, belief, cfg, shape);
     let scale = aiming.stage_one()?;
     let first = aiming.swing_for(scale, aim)?;
-    let mut refined = aiming.refine(imagination, runner, first, scale, aim)?;
-    if belief.let_go_late.is_none() {
-        refined = aiming.aim_for_any_let_go(imagination, runner, refined)?;
-    }
+    let refined = match belief.let_go_late {
+        Some(_) => aiming.refine(imagination, runner, first, scale, aim, None)?,
+        None => {
+            let on_time = aiming.rim;
+            let known = aiming.aim_for_any_let_go(imagination, runner, &first)?;
+            let probes = UNKNOWN_LET_GO.len() - 1;
+            match aiming.refine(
+                imagination,
+                runner,
+                first.clone(),
+                scale,
+                aim,
+                Some(known.clone()),
+            ) {
+                // The mean's aim lies past the fastest swing (a cup at the
+                // edge of reach, where the landings over the cycle fall
+                // short of the on-time one): the on-time hand's throw, the
+                // most it can do.
+                Err(Error::OutOfReach { .. }) => {
+                    aiming.rim = on_time;
+                    aiming.refine(imagination, runner, first, scale, aim, Some(known))?
+                }
+                other => other?,
+            }
+            .with_more_rollouts(probes)
+        }
+    };
     let s = nominal_release(&refined.swing, belief);
     Ok(ThrowPlan {
         cup,
@@ -962,6 +985,16 @@ fn cliff_edges(best: f64, tried: &[(f64, f64)]) -> Vec<f64> {
         .map(|side| (best + side * NEAR_CLIFF).min(1.0))
         .filter(|edge| (edge - best).abs() > 1e-6)
         .collect()
+}
+
+impl Refined {
+    /// The same, `n` more rollouts said to have been imagined for it.
+    fn with_more_rollouts(self, n: usize) -> Refined {
+        Refined {
+            rollouts: self.rollouts + n,
+            ..self
+        }
+    }
 }
 
 /// The best swing the rollouts found.
@@ -1121,6 +1154,7 @@ impl<'a> Aiming<'a> {
         first: Swing,
         mut scale: f64,
         mut aim_offset: f64,
+        mut known: Option<Outcome>,
     ) -> Result<Refined> {
         let (dir, lateral) = self.axes();
         let mut anchor = Anchor::of(&first, aim_offset);
@@ -1146,8 +1180,10 @@ impl<'a> Aiming<'a> {
                 _ => self.swing_near(&mut anchor, scale, aim_offset)?,
             };
             rollouts += 1;
-            let (crossing, flight) =
-                imagination.rollout(runner, self.belief, &swing, lead, self.rim.z, 0.0)?;
+            let (crossing, flight) = match known.take() {
+                Some(outcome) if rollouts == 1 => outcome,
+                _ => imagination.rollout(runner, self.belief, &swing, lead, self.rim.z, 0.0)?,
+            };
             let Some(c) = crossing else {
                 scale *= 1.02;
                 continue;
@@ -1204,77 +1240,46 @@ impl<'a> Aiming<'a> {
     /// Before any let-go is read, the hand lets go anywhere in the Jaco's
     /// 10 ms cycle, and the landing moves with it: longer while the arm
     /// still gains speed, shorter once it brakes (seed ball: 10 mm longer
-    /// 2-6 ms late than on time, 9 mm shorter 9-10 ms late). So the swing
-    /// is refined again for its landings over the cycle
-    /// ([`UNKNOWN_LET_GO`]) to come down, on average, where `refined`'s
-    /// on-time one was aimed; the plan's aim point becomes where an
-    /// on-time hand then lands. `refined` as it is where a probe does not
-    /// let go or come down.
+    /// 2-6 ms late than on time, 9 mm shorter 9-10 ms late). So `first`
+    /// is imagined let go over the cycle ([`UNKNOWN_LET_GO`], the shared
+    /// swing once), and the aim moves by how far the mean of those landings
+    /// falls from the on-time one: the swing refined for the moved aim
+    /// comes down there on time, and on average over the cycle where it
+    /// was aimed (its lateness changes the shape of the landings by a
+    /// fraction of a millimetre over the scales a refinement goes through).
+    /// Returns the on-time rollout of `first`, which the refinement then
+    /// need not imagine again. The aim stays where a let-go does not come
+    /// down.
     fn aim_for_any_let_go(
         &mut self,
         imagination: &mut Imagination,
         runner: &Runner,
-        refined: Refined,
-    ) -> Result<Refined> {
+        first: &Swing,
+    ) -> Result<Outcome> {
         let lead = finger_lead(self.cfg, self.belief);
-        // The first, on time, is `refined`'s own flight.
-        let lates: Vec<f64> = UNKNOWN_LET_GO[1..].iter().map(|(late, _)| *late).collect();
-        let flights = imagination.let_go_at(runner, self.belief, &refined.swing, lead, self.rim.z, &lates)?;
+        let lates: Vec<f64> = UNKNOWN_LET_GO.iter().map(|(late, _)| *late).collect();
+        let mut outcomes = imagination.outcomes_at(runner, self.belief, first, lead, self.rim.z, &lates)?;
         let dir = self.axes().0;
-        let along = |f: &Option<ImaginedFlight>| -> Option<f64> {
+        let along = |(_, f): &Outcome| -> Option<f64> {
             let start = f.as_ref()?.start_state()?;
             let (c, _) = self.flight.cross_descending(&start, self.rim.z, self.dt, 3.0)?;
             Some((c.pos - self.rim).dot(&dir))
         };
-        let landings: Option<Vec<f64>> = std::iter::once(&refined.imagined)
-            .chain(&flights)
-            .map(along)
-            .collect();
-        let Some(landings) = landings else {
-            return Ok(refined);
-        };
-        let own = landings[0];
-        let mean: f64 = UNKNOWN_LET_GO
-            .iter()
-            .zip(&landings)
-            .map(|((_, w), l)| w * l)
-            .sum();
-        let shift = mean - own;
-        log::debug!(
-            "landings over the let-go cycle: {landings:?} (own {own:.4}), shifting the aim {:.4} m",
-            -shift
-        );
-        let on_time_aim = self.rim;
-        self.rim -= dir * shift;
-        match self.refine_from(imagination, runner, &refined, own + shift) {
-            Ok(again) => Ok(Refined {
-                rollouts: refined.rollouts + again.rollouts + lates.len(),
-                ..again
-            }),
-            // The mean's aim lies past the fastest swing (a cup at the edge
-            // of reach, where the landings over the cycle fall short of the
-            // on-time one): the on-time hand's throw, the most it can do.
-            Err(Error::OutOfReach { .. }) => {
-                self.rim = on_time_aim;
-                Ok(refined)
-            }
-            Err(e) => Err(e),
+        let landings: Option<Vec<f64>> = outcomes.iter().map(along).collect();
+        if let Some(landings) = landings {
+            let mean: f64 = UNKNOWN_LET_GO
+                .iter()
+                .zip(&landings)
+                .map(|((_, w), l)| w * l)
+                .sum();
+            let shift = mean - landings[0];
+            log::debug!(
+                "landings over the let-go cycle: {landings:?}, shifting the aim {:.4} m",
+                -shift
+            );
+            self.rim -= dir * shift;
         }
-    }
-
-    /// [`Self::refine`] again from `refined`'s swing, which lands `along`
-    /// past the aim now: its first swing is a Newton step from there.
-    fn refine_from(
-        &self,
-        imagination: &mut Imagination,
-        runner: &Runner,
-        refined: &Refined,
-        along: f64,
-    ) -> Result<Refined> {
-        let mut anchor = Anchor::of(&refined.swing, refined.aim_offset);
-        let scale = refined.scale - along / self.slope(&anchor, refined.scale)?;
-        let first = self.swing_near(&mut anchor, scale.min(1.0), refined.aim_offset)?;
-        self.refine(imagination, runner, first, scale, refined.aim_offset)
+        Ok(outcomes.swap_remove(0))
     }
 
     /// The swing at `scale` and `aim_offset` from `anchor`'s wind-up, or,
