@@ -24,6 +24,7 @@ slurm-e2e: setup
 lint: setup
 	$(CARGO) fmt --check
 	$(CARGO) clippy --release --all-targets -- -D warnings
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --release --no-deps
 
 # Benchmarks (not tests): see README, "Performance".
 bench: setup

@@ -58,7 +58,7 @@ pub struct Screw {
 }
 
 impl Screw {
-    /// e^{[S] θ} for a revolute screw (|ω| = 1), by Rodrigues' formula.
+    /// `e^{[S] θ}` for a revolute screw (|ω| = 1), by Rodrigues' formula.
     pub fn exp(&self, theta: f64) -> Isometry3<f64> {
         let w = self.omega;
         let rot = Rotation3::from_axis_angle(&nalgebra::Unit::new_unchecked(w), theta);
@@ -86,7 +86,7 @@ pub fn space_screws() -> [Screw; 6] {
 /// Joint ranges of the UR3 (±360° on every joint, from the datasheet).
 pub const JOINT_LIMIT: f64 = 2.0 * std::f64::consts::PI;
 
-/// Pose of the ee frame (M) for joint angles θ: T = e^{[S1]θ1} ⋯ e^{[S6]θ6} M.
+/// Pose of the ee frame (M) for joint angles θ: `T = e^{[S1]θ1} ⋯ e^{[S6]θ6} M`.
 pub fn forward(theta: &Joints) -> Isometry3<f64> {
     let screws = space_screws();
     let mut t = Isometry3::identity();
@@ -127,7 +127,7 @@ pub fn grip_position(theta: &Joints) -> Vector3<f64> {
     (forward(theta) * Point3::from(grip_in_ee())).coords
 }
 
-/// Space Jacobian (6 × 6, rows ω then v) at θ: column i is Ad(e^{[S1]θ1}⋯) S_i.
+/// Space Jacobian (6 × 6, rows ω then v) at θ: column i is `Ad(e^{[S1]θ1}⋯) S_i`.
 pub fn space_jacobian(theta: &Joints) -> Matrix6<f64> {
     forward_and_jacobian(theta).1
 }

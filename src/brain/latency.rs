@@ -19,7 +19,7 @@ const MOVING: f64 = 0.1;
 const MAX_TICKS: usize = 60;
 
 /// Ticks from the step's first command to the first reading above
-/// [`MOVING`]; `None` if the joint did not move within [`MAX_TICKS`]. Leaves
+/// `MOVING`; `None` if the joint did not move within `MAX_TICKS`. Leaves
 /// the arm to the runner's hold position again.
 pub fn step_response_ticks(runner: &mut Runner) -> Result<Option<usize>> {
     let fingers = runner.fingers;

@@ -316,9 +316,9 @@ impl FlightFit {
 
 /// Fits the flight to `sightings` (in time order), starting from the
 /// planned release state `planned`, and keeps sightings up to the first
-/// that leaves it after [`SURELY_FREE`] before `cross_t` (the planned pass
+/// that leaves it after `SURELY_FREE` before `cross_t` (the planned pass
 /// through the rims' height, s after release). `None` with fewer than
-/// [`MIN_SIGHTINGS`] free ones.
+/// `MIN_SIGHTINGS` free ones.
 pub fn fit_flight(
     camera: &PinholeCamera,
     flight: &FlightModel,

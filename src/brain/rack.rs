@@ -73,7 +73,7 @@ impl RackMemory {
     /// Takes `look`s (each a frame and the rims found in it) until it is
     /// sure of the rack: a look that shows the rack remembered, less cups
     /// not seen, is taken at once; one that shows it changed is taken when
-    /// the next look agrees with it (or after [`MOST_LOOKS`]), and the rack
+    /// the next look agrees with it (or after `MOST_LOOKS`), and the rack
     /// is named afresh. Returns the last look's frame and the view.
     pub fn look<F>(
         &mut self,

@@ -121,28 +121,13 @@ impl Imagination {
     }
 
     /// Rollouts of `swing` as [`Self::rollout`]'s, the imagined hand
-    /// letting go each of `lates` (s) after the belief expects it to; their
-    /// flights once free. Until the earliest of them lets go they are one
-    /// swing, so that part is imagined once and kept: each goes on from
-    /// there bit for bit as its own rollout would (a tick or two to the
-    /// release instant and the brake, not the whole swing).
+    /// letting go each of `lates` (s) after the belief expects it to: their
+    /// outcomes (the one let go `late` 0 is the rollout's own). Until the
+    /// earliest of them lets go they are one swing, so that part is
+    /// imagined once and kept: each goes on from there bit for bit as its
+    /// own rollout would (a tick or two to the release instant and the
+    /// brake, not the whole swing).
     pub fn let_go_at(
-        &mut self,
-        runner: &Runner,
-        belief: &Belief,
-        swing: &Swing,
-        finger_lead: f64,
-        rim_z: f64,
-        lates: &[f64],
-    ) -> Result<Vec<Option<ImaginedFlight>>> {
-        let outcomes = self.outcomes_at(runner, belief, swing, finger_lead, rim_z, lates)?;
-        Ok(outcomes.into_iter().map(|(_, flight)| flight).collect())
-    }
-
-    /// [`Self::let_go_at`]'s rollouts, each with where its ball comes down
-    /// through the rims' height: the one let go `late` 0 is bit for bit
-    /// [`Self::rollout`]'s.
-    pub fn outcomes_at(
         &mut self,
         runner: &Runner,
         belief: &Belief,

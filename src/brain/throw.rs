@@ -731,8 +731,8 @@ fn late_probes(
     };
     let mut probes: Vec<Probe> = imagined.and_then(|f| probe(0.0, f)).into_iter().collect();
     let lead = finger_lead(cfg, belief);
-    let flights = imagination.let_go_at(runner, belief, swing, lead, rim_z, &let_go::PROBES)?;
-    for (late, flight) in let_go::PROBES.into_iter().zip(flights) {
+    let outcomes = imagination.let_go_at(runner, belief, swing, lead, rim_z, &let_go::PROBES)?;
+    for (late, (_, flight)) in let_go::PROBES.into_iter().zip(outcomes) {
         probes.extend(flight.as_ref().and_then(|f| probe(late, f)));
     }
     Ok(probes)
@@ -1258,7 +1258,7 @@ impl<'a> Aiming<'a> {
     ) -> Result<Outcome> {
         let lead = finger_lead(self.cfg, self.belief);
         let lates: Vec<f64> = UNKNOWN_LET_GO.iter().map(|(late, _)| *late).collect();
-        let mut outcomes = imagination.outcomes_at(runner, self.belief, first, lead, self.rim.z, &lates)?;
+        let mut outcomes = imagination.let_go_at(runner, self.belief, first, lead, self.rim.z, &lates)?;
         let dir = self.axes().0;
         let along = |(_, f): &Outcome| -> Option<f64> {
             let start = f.as_ref()?.start_state()?;
@@ -1690,11 +1690,11 @@ mod tests {
             // A hand that lets go before the release instant: the shared
             // part ends ticks before it, and still nothing differs.
             let lates = [-0.03, -0.02];
-            let flights = imagination.let_go_at(runner, belief, &swing, lead, rim_z, &lates)?;
-            for (flight, late) in flights.into_iter().zip(lates) {
+            let outcomes = imagination.let_go_at(runner, belief, &swing, lead, rim_z, &lates)?;
+            for (outcome, late) in outcomes.into_iter().zip(lates) {
                 let mut fresh = Imagination::new(Twin::load(BallKind::Seed)?);
-                let (_, replayed) = fresh.rollout(runner, belief, &swing, lead, rim_z, late)?;
-                assert_eq!(flight, replayed, "late {late}");
+                let replayed = fresh.rollout(runner, belief, &swing, lead, rim_z, late)?;
+                assert_eq!(outcome, replayed, "late {late}");
             }
             Ok(())
         })

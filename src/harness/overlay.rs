@@ -52,7 +52,7 @@ fn caption_error(e: impl std::fmt::Display) -> Error {
 }
 
 /// Draws `lines` onto `frame`; returns the box it covers, or `None` when
-/// there is nothing to draw or no font (see [`register_font`]).
+/// there is nothing to draw or no font (see `register_font`).
 pub fn draw_caption(frame: &mut RgbImage, lines: &[String]) -> Result<Option<PixelBox>> {
     if lines.is_empty() || !register_font() {
         return Ok(None);

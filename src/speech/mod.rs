@@ -1,7 +1,7 @@
 //! Called shots by voice, offline: a WAV file ([`wav`]) decoded by CMU
 //! PocketSphinx (Debian's `libpocketsphinx-dev`, its US English model from
 //! `pocketsphinx-en-us`) through a grammar of the calls ([`grammar`]),
-//! behind a safe wrapper ([`decoder`]; the raw bindings: [`sys`]).
+//! behind a safe wrapper ([`decoder`]; the raw bindings: `sys`).
 
 #[allow(unsafe_code)]
 pub mod decoder;
