@@ -893,30 +893,7 @@ fn plan_with(
     let first = aiming.swing_for(scale, aim)?;
     let refined = match belief.let_go_late {
         Some(_) => aiming.refine(imagination, runner, first, scale, aim, None)?,
-        None => {
-            let on_time = aiming.rim;
-            let known = aiming.aim_for_any_let_go(imagination, runner, &first)?;
-            let probes = UNKNOWN_LET_GO.len() - 1;
-            match aiming.refine(
-                imagination,
-                runner,
-                first.clone(),
-                scale,
-                aim,
-                Some(known.clone()),
-            ) {
-                // The mean's aim lies past the fastest swing (a cup at the
-                // edge of reach, where the landings over the cycle fall
-                // short of the on-time one): the on-time hand's throw, the
-                // most it can do.
-                Err(Error::OutOfReach { .. }) => {
-                    aiming.rim = on_time;
-                    aiming.refine(imagination, runner, first, scale, aim, Some(known))?
-                }
-                other => other?,
-            }
-            .with_more_rollouts(probes)
-        }
+        None => aiming.refine_for_any_let_go(imagination, runner, first, scale, aim)?,
     };
     let s = nominal_release(&refined.swing, belief);
     Ok(ThrowPlan {
@@ -1235,6 +1212,38 @@ impl<'a> Aiming<'a> {
             beside_cliff,
             ..best
         })
+    }
+
+    /// [`Self::refine`] for a hand whose lateness is not yet read: aimed for
+    /// the mean landing over its cycle ([`Self::aim_for_any_let_go`]), or,
+    /// where that aim lies past the fastest swing (a cup at the edge of
+    /// reach, where the landings over the cycle fall short of the on-time
+    /// one), for the on-time hand: the most it can do.
+    fn refine_for_any_let_go(
+        &mut self,
+        imagination: &mut Imagination,
+        runner: &Runner,
+        first: Swing,
+        scale: f64,
+        aim: f64,
+    ) -> Result<Refined> {
+        let on_time = self.rim;
+        let known = self.aim_for_any_let_go(imagination, runner, &first)?;
+        let refined = match self.refine(
+            imagination,
+            runner,
+            first.clone(),
+            scale,
+            aim,
+            Some(known.clone()),
+        ) {
+            Err(Error::OutOfReach { .. }) => {
+                self.rim = on_time;
+                self.refine(imagination, runner, first, scale, aim, Some(known))
+            }
+            other => other,
+        }?;
+        Ok(refined.with_more_rollouts(UNKNOWN_LET_GO.len() - 1))
     }
 
     /// Before any let-go is read, the hand lets go anywhere in the Jaco's
