@@ -8,6 +8,7 @@
 //! checked here before they are made.
 
 use crate::brain::kinematics::{self, Joints};
+use nalgebra::Vector3;
 
 /// Radius of the thickest link around a joint's axis point (the UR3's
 /// shoulder and elbow housings, 46 mm: `mjcf/robot.xml`).
@@ -47,6 +48,46 @@ pub fn stays_above(start: &Joints, goal: &Joints, table_z: f64) -> bool {
     move_is_clear(start, goal, table_z, lowest_point(goal, table_z) - 1e-3)
 }
 
+/// Distance (m) from `point` to the arm's surface in pose `q`: the links
+/// from the shoulder on as capsules of [`LINK_RADIUS`] between their joint
+/// points (the seed's Table 1 axis points), the hand and its open fingers
+/// a ball of [`HAND_RADIUS`] about the grip point. Conservative: every link
+/// is as thick as the thickest; negative inside.
+pub fn distance_to_arm(q: &Joints, point: &Vector3<f64>) -> f64 {
+    let (joints, grip) = kinematics::joint_and_grip_points(q);
+    let links = joints[1..]
+        .windows(2)
+        .map(|w| segment_distance(point, &w[0], &w[1]) - LINK_RADIUS);
+    let hand = (grip - point).norm() - HAND_RADIUS;
+    links.chain(std::iter::once(hand)).fold(f64::INFINITY, f64::min)
+}
+
+/// The least [`distance_to_arm`] of `point` along the straight joint-space
+/// move from `start` to `goal`, checked every 0.02 rad of the largest
+/// joint change.
+pub fn closest_approach(start: &Joints, goal: &Joints, point: &Vector3<f64>) -> f64 {
+    let span = (0..6).map(|i| (goal[i] - start[i]).abs()).fold(0.0, f64::max);
+    let n = (span / 0.02).ceil().max(1.0) as usize;
+    (0..=n)
+        .map(|k| {
+            let s = k as f64 / n as f64;
+            let q: Joints = std::array::from_fn(|i| start[i] + s * (goal[i] - start[i]));
+            distance_to_arm(&q, point)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Distance from `p` to the segment from `a` to `b`.
+fn segment_distance(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+    let ab = b - a;
+    let t = if ab.norm_squared() > 0.0 {
+        ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a + t * ab - p).norm()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -79,5 +120,31 @@ mod tests {
         assert!(lowest_point(&up, 0.0) > 0.3);
         assert!(!move_is_clear(&up, &flat, 0.0, 0.1));
         assert!(move_is_clear(&up, &up, 0.0, 0.1));
+    }
+
+    #[test]
+    fn a_point_on_a_link_is_inside_the_arm_and_one_far_off_is_far() {
+        let q = [0.0; 6];
+        // Halfway along the upper arm (Table 1: joints 2 and 3).
+        let on = nalgebra::Vector3::new(0.122, 0.12, 0.152);
+        assert!((distance_to_arm(&q, &on) + LINK_RADIUS).abs() < 1e-9);
+        // 0.3 m above that point, straight up from a horizontal arm.
+        let above = on + nalgebra::Vector3::new(0.0, 0.0, 0.3);
+        assert!((distance_to_arm(&q, &above) - (0.3 - LINK_RADIUS)).abs() < 1e-9);
+        let grip = kinematics::grip_position(&q);
+        assert!(distance_to_arm(&q, &grip) <= -HAND_RADIUS + 1e-9);
+    }
+
+    #[test]
+    fn a_move_s_closest_approach_is_where_it_passes_a_point() {
+        // The base turns the stretched arm half a turn: the grip sweeps a
+        // half circle through the point on its far side.
+        let start = [0.0; 6];
+        let goal = [std::f64::consts::PI, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let mid: Joints = [std::f64::consts::FRAC_PI_2, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let passed = kinematics::grip_position(&mid);
+        assert!(closest_approach(&start, &goal, &passed) < -HAND_RADIUS + 1e-3);
+        assert!(distance_to_arm(&start, &passed) > 0.3);
+        assert!(distance_to_arm(&goal, &passed) > 0.3);
     }
 }

@@ -9,6 +9,7 @@
 //! case, [`crate::brain::throw::wind_up_pose`]), nothing of it is imagined:
 //! the rollouts start from the wound-up arm as sensed.
 
+use crate::brain::clearance;
 use crate::brain::control::JointController;
 use crate::brain::kinematics::Joints;
 use crate::brain::runner::{FINGERS_OPEN, Memory, Runner};
@@ -171,8 +172,16 @@ impl Imagination {
     /// start and pose were imagined last, else imagined (and kept); returns
     /// the imagined runner's memory there.
     fn wind_up(&mut self, runner: &Runner, belief: &Belief, swing: &Swing) -> Result<Memory> {
+        let mut start = twin_start(runner, belief);
+        // An imagined move to the wind-up (a plan made before it) may pass
+        // the ball too: it is imagined then.
+        let at_wind_up = runner.hold == swing.wind_up && belief.lift.is_none();
+        let radius = self.twin.scene().ball_kind.radius();
+        start.other_ball = start
+            .other_ball
+            .filter(|&ball| !at_wind_up || swing_may_touch(swing, ball, radius));
         let key = WindUpKey {
-            start: twin_start(runner, belief),
+            start,
             hold: runner.hold,
             fingers: runner.fingers,
             controller: runner.controller.clone(),
@@ -206,6 +215,31 @@ impl Imagination {
         });
         Ok(memory)
     }
+}
+
+/// How close (m) the arm's model ([`clearance::distance_to_arm`], its
+/// links all as thick as the thickest) may pass a ball on the table for the
+/// twin to imagine that ball.
+const TOUCH_MARGIN: f64 = 0.05;
+
+/// How much further from its wind-up than a plan's first swing the others
+/// of the plan may run (joint-space path length): the path grows as the
+/// scale squared, so twice covers a scale 1.4 times the first's, where the
+/// Newton steps move it by a few percent.
+const SWING_STRETCH: f64 = 2.0;
+
+/// Whether a swing from `swing`'s wind-up, as long as `swing`'s whole path
+/// (the brake included) stretched [`SWING_STRETCH`] times, brings the arm
+/// within [`TOUCH_MARGIN`] of a ball of `radius` at `ball`. A ball no swing
+/// can touch changes nothing imagined but the cost (its resting contact
+/// is half of the imagined solver's rows while the weld holds the other),
+/// so the twin leaves it out.
+pub(crate) fn swing_may_touch(swing: &Swing, ball: Vector3<f64>, radius: f64) -> bool {
+    let end = swing.follow_through_end();
+    let far: Joints = std::array::from_fn(|i| swing.wind_up[i] + SWING_STRETCH * (end[i] - swing.wind_up[i]));
+    let closest = clearance::closest_approach(&swing.wind_up, &far, &ball);
+    log::trace!("the swing passes the other ball {:.3} m off", closest - radius);
+    closest < radius + TOUCH_MARGIN
 }
 
 /// Where the imagined world starts: the encoders, the commands on their

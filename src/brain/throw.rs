@@ -28,7 +28,7 @@ use crate::brain::timeline::Phase;
 use crate::brain::twin::{ImaginedFlight, Twin};
 use crate::error::{Error, LimitKind, Result, Unreachable};
 use crate::plant::{BallKind, check_cup};
-use nalgebra::{Isometry3, Point3, Vector3, Vector6};
+use nalgebra::{Isometry3, Point3, Vector2, Vector3, Vector6};
 
 /// Lateral offset of the throw plane from the base axis: with θ5 = −π/2 the
 /// grip point lies 0.11 m to the side of the arm's plane (Table 1: joint 5 at y = 0.11).
@@ -1052,11 +1052,21 @@ impl<'a> Aiming<'a> {
     /// Range along the throw direction past the rim of `swing`'s nominal
     /// release, in the flight model.
     fn model_range(&self, swing: &Swing) -> Option<f64> {
+        self.model_miss(swing).map(|m| m.x)
+    }
+
+    /// Where `swing`'s nominal release comes down at the rim's height in
+    /// the flight model, from the rim's centre: along the throw direction
+    /// and across it (m).
+    fn model_miss(&self, swing: &Swing) -> Option<Vector2<f64>> {
         let s = nominal_release(swing, self.belief);
-        let dir = self.axes().0;
+        let (dir, lateral) = self.axes();
         self.flight
             .cross_descending(&s, self.rim.z, self.dt, 3.0)
-            .map(|(c, _)| (c.pos - self.rim).dot(&dir))
+            .map(|(c, _)| {
+                let d = c.pos - self.rim;
+                Vector2::new(d.dot(&dir), d.dot(&lateral))
+            })
     }
 
     /// How far past the rim's centre the flight model's swing at `scale`
@@ -1103,17 +1113,20 @@ impl<'a> Aiming<'a> {
         Ok(hi)
     }
 
-    /// Sensitivity of the range to the scale of swings from `wind_up`, in
-    /// the flight model (the rollouts are too close together to difference
-    /// reliably).
-    fn slope(&self, anchor: &Anchor, scale: f64) -> Result<f64> {
+    /// Sensitivity of where the ball comes down to the scale of swings
+    /// from `anchor`'s wind-up, in the flight model (the rollouts are too
+    /// close together to difference reliably): along the throw direction
+    /// and across it (m per unit of scale). The ball flies from a release
+    /// beside the base's axis ([`PLANE_OFFSET`]), so a faster swing also
+    /// moves its landing sideways, by a few percent of the range.
+    fn slope(&self, anchor: &Anchor, scale: f64) -> Result<Vector2<f64>> {
         let h = 0.01;
-        let range = |s: f64| -> Result<Option<f64>> {
-            Ok(self.model_range(&self.swing_from(anchor, s, anchor.aim)?))
+        let miss = |s: f64| -> Result<Option<Vector2<f64>>> {
+            Ok(self.model_miss(&self.swing_from(anchor, s, anchor.aim)?))
         };
-        Ok(match (range(scale - h)?, range(scale)?) {
-            (Some(a), Some(b)) if b > a => (b - a) / h,
-            _ => 4.0,
+        Ok(match (miss(scale - h)?, miss(scale)?) {
+            (Some(a), Some(b)) if b.x > a.x => (b - a) / h,
+            _ => Vector2::new(4.0, 0.0),
         })
     }
 
@@ -1189,8 +1202,11 @@ impl<'a> Aiming<'a> {
             if miss < self.cfg.tolerance {
                 break;
             }
-            scale -= along / slope;
-            aim_offset -= side / self.rim.xy().norm();
+            // The scale's step moves the landing across too (the slope's
+            // side): the turn of the aim takes that away with the miss.
+            let step = -along / slope.x;
+            scale += step;
+            aim_offset -= (side + slope.y * step) / self.rim.xy().norm();
         }
         let best = best.ok_or(Error::NoThrow { cup: self.cup })?;
         for edge in cliff_edges(best.scale, &let_go) {
@@ -1626,6 +1642,96 @@ mod tests {
             let long = plan_throw(runner, imagination, 0, belief, &long_only, &AimPriors::default())?;
             assert_eq!(long.kind, SwingKind::Full);
             assert!(long.predicted_miss < long_only.tolerance, "{long:?}");
+            Ok(())
+        })
+    }
+
+    /// A seed-ball swing at the middle cup, and where a ball lies on the
+    /// table well beside it and just beside its path.
+    fn swing_and_balls(
+        k: &knowledge::Knowledge,
+        belief: &Belief,
+        dt: f64,
+    ) -> Result<(Swing, [Vector3<f64>; 2])> {
+        let cfg = ThrowConfig::default();
+        let shape = SwingShape::arm(&cfg, &k.limits);
+        let swing = swing_for(&belief.cups[4], 0.9, 0.0, &shape, &cfg, &k.limits, dt)?;
+        let r = BallKind::Seed.radius();
+        let on_table = |x: f64, y: f64| Vector3::new(x, y, k.table_top_z + r);
+        let far = on_table(0.3, -0.35);
+        // Near: the first spot on a 1 cm grid that the swing itself passes
+        // 2 cm or more off, and its stretch within the margin.
+        let passes = |p: &Vector3<f64>| {
+            crate::brain::clearance::closest_approach(&swing.wind_up, &swing.follow_through_end(), p) - r
+        };
+        let near = (0..80)
+            .flat_map(|i| (0..80).map(move |j| (i, j)))
+            .map(|(i, j)| on_table(0.01 * i as f64, -0.4 + 0.01 * j as f64))
+            .find(|p| passes(p) > 0.02 && crate::brain::rollout::swing_may_touch(&swing, *p, r))
+            .expect("a spot beside the path");
+        assert!(!crate::brain::rollout::swing_may_touch(&swing, far, r));
+        assert!(crate::brain::rollout::swing_may_touch(&swing, near, r));
+        Ok((swing, [far, near]))
+    }
+
+    #[test]
+    fn a_resting_ball_the_swing_passes_changes_nothing_imagined_but_the_cost() -> Result<()> {
+        // Two twins swing the same swing, one with a ball resting on the
+        // table well beside the arm's path, one with it out of reach: the
+        // held ball's flight is the same but for the solver's rounding.
+        let (knowledge, belief, _) = parked(BallKind::Seed)?;
+        let (swing, [far, _]) = swing_and_balls(&knowledge, &belief, 1e-3)?;
+        let flown = |other_ball: Option<Vector3<f64>>| -> Result<Vector3<f64>> {
+            let (_, _, mut body) = parked(BallKind::Seed)?;
+            let start = TwinStart {
+                observation: Observation {
+                    q: knowledge::PARK_POSE,
+                    ..body.observe()
+                },
+                ball_in_ee: belief.ball_in_ee,
+                other_ball,
+                last_command: Command::hold(FINGERS_CLOSED),
+                latency_ticks: belief.latency_ticks,
+                in_flight: Vec::new(),
+            };
+            body.reset(&start)?;
+            let mut runner = Runner::new(&mut body, knowledge.limits);
+            runner.fingers = FINGERS_CLOSED;
+            execute_swing(
+                &mut runner,
+                &swing,
+                None,
+                finger_lead(&ThrowConfig::default(), &belief),
+            )?;
+            runner.wait(0.1)?;
+            drop(runner);
+            Ok(body.ball_position())
+        };
+        let (with, without) = (flown(Some(far))?, flown(None)?);
+        assert!((with - without).norm() < 1e-9, "{with} against {without}");
+        assert!(with.z > knowledge.table_top_z + 0.2, "the ball flies: {with}");
+        Ok(())
+    }
+
+    #[test]
+    fn rollouts_leave_out_a_ball_no_swing_can_touch_and_imagine_one_beside_the_path() -> Result<()> {
+        holding(BallKind::Seed, |knowledge, belief, runner, imagination| {
+            let (swing, [far, near]) = swing_and_balls(knowledge, belief, runner.period())?;
+            wind_up(runner, swing.wind_up, None)?;
+            let (lead, rim_z) = (finger_lead(&ThrowConfig::default(), belief), belief.cups[4].z);
+            let mut roll = |other_ball| {
+                let believing = Belief {
+                    other_ball,
+                    ..belief.clone()
+                };
+                imagination.rollout(runner, &believing, &swing, lead, rim_z, 0.0)
+            };
+            let alone = roll(None)?;
+            assert_eq!(roll(Some(far))?, alone, "left out: bit for bit");
+            let beside = roll(Some(near))?;
+            assert_ne!(beside, alone, "imagined: the solver's rounding differs");
+            let (a, b) = (alone.0.expect("crosses"), beside.0.expect("crosses"));
+            assert!((a - b).norm() < 1e-6, "{a} against {b}");
             Ok(())
         })
     }

@@ -78,6 +78,12 @@ impl std::fmt::Debug for Twin {
     }
 }
 
+/// Where the twin puts a ball it does not imagine (none seen, or none
+/// that the arm could reach): 100 m above the base, falling for 4.5 s
+/// before it meets anything, so it adds no contact to the imagined solver
+/// (a ball resting anywhere adds six constraint rows to each step's).
+pub const OUT_OF_REACH: Vector3<f64> = Vector3::new(0.0, 0.0, 100.0);
+
 /// Where the imagined world starts a rollout.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TwinStart {
@@ -85,7 +91,8 @@ pub struct TwinStart {
     pub observation: Observation,
     /// The held ball's centre in the ee frame, as believed.
     pub ball_in_ee: Vector3<f64>,
-    /// The other ball on the table, if one was seen.
+    /// The other ball on the table, if one was seen (and the imagined arm
+    /// could touch it); else it is put [`OUT_OF_REACH`].
     pub other_ball: Option<Vector3<f64>>,
     /// The command last sent (the actuators' state).
     pub last_command: Command,
@@ -134,7 +141,6 @@ impl Twin {
     /// Resets the imagined world to `start`: arm and fingers as sensed, the
     /// held ball welded where it is believed, the actuators as last commanded.
     pub fn reset(&mut self, start: &TwinStart) -> Result<()> {
-        let kind = self.scene.ball_kind;
         let twin = &mut self.scene;
         twin.reset()?;
         let s = &start.observation;
@@ -161,8 +167,7 @@ impl Twin {
         let ee = crate::brain::kinematics::forward(&s.q);
         let held = (ee * Point3::from(start.ball_in_ee)).coords;
         twin.place_ball(0, held)?;
-        let elsewhere = Vector3::new(5.0, 0.0, kind.radius());
-        twin.place_ball(1, start.other_ball.unwrap_or(elsewhere))?;
+        twin.place_ball(1, start.other_ball.unwrap_or(OUT_OF_REACH))?;
         twin.attach_ball(0)?;
         // What acts now is what was sent a latency ago.
         let n = start.latency_ticks;

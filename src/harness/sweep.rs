@@ -44,6 +44,10 @@ pub struct EpisodeLine {
     pub sim_time_s: Option<f64>,
     #[serde(default)]
     pub step_share: Option<f64>,
+    /// The plan's imagined swings ([`PlayReport::rollouts`]; absent in
+    /// lines written before it was recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rollouts: Option<usize>,
     pub error: Option<String>,
     /// The world's parameters drawn for the episode (absent when nominal).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -72,6 +76,7 @@ impl EpisodeLine {
             wall_time_s: Some(r.wall_time_s),
             sim_time_s: Some(r.sim_time_s),
             step_share: Some(r.step_share),
+            rollouts: Some(r.rollouts),
             error: None,
             world: r.world.clone(),
             sweep_size: None,
@@ -216,6 +221,7 @@ pub fn run(
                 wall_time_s: None,
                 sim_time_s: None,
                 step_share: None,
+                rollouts: None,
                 error: Some(e.to_string()),
                 world: world.drawn().cloned(),
                 sweep_size: None,
@@ -360,6 +366,7 @@ mod tests {
             wall_time_s: Some(1.0),
             sim_time_s: Some(4.0),
             step_share: Some(0.5),
+            rollouts: Some(7),
             error: None,
             world: None,
             sweep_size: None,
