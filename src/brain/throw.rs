@@ -10,7 +10,10 @@
 //! 2. rollouts of the whole throw in its imagined world ([`Twin`]: its own
 //!    model file set to its beliefs — arm state from its encoders, the ball
 //!    where it believes it is) correct for the servos' tracking lag and the
-//!    hand's influence at release (secant on range, proportional on aim).
+//!    hand's influence at release: Newton steps on the scale with the
+//!    flight model's slope, the aim turned for the miss across and for the
+//!    scale's own sideways pull; they stop within the tolerance, or once
+//!    [`NO_BETTER_IN_A_ROW`] rollouts find nothing better.
 //!
 //! Release: the fingers are commanded open the gripper's nominal latency
 //! before the swing reaches its release state; the world's hand lets go
@@ -951,6 +954,26 @@ fn free_after(flight: &Option<ImaginedFlight>) -> f64 {
     flight.as_ref().map_or(f64::NAN, |f| f.let_go_after)
 }
 
+/// Rollouts in a row that find no better swing before the Newton steps
+/// stop. Near the long swing's fastest the imagined landing is rough by
+/// millimetres (its ball rides the braking hand about 50 ms, and a scale
+/// 5e-4 apart lands 4 mm apart where the slope says 1.3): steps there chase
+/// that roughness, which the world has too but not the same, rather than
+/// the cup (a ten-cup regulation game's plans went on for all their 8
+/// rollouts, misses 2.5–4.6 mm, none better after the fourth).
+const NO_BETTER_IN_A_ROW: usize = 2;
+
+/// Whether the last [`NO_BETTER_IN_A_ROW`] of `misses` (each rollout's, in
+/// order) are all no better than the best before them.
+fn stalled(misses: &[f64]) -> bool {
+    let Some(split) = misses.len().checked_sub(NO_BETTER_IN_A_ROW).filter(|&n| n > 0) else {
+        return false;
+    };
+    let (before, last) = misses.split_at(split);
+    let best = before.iter().copied().fold(f64::INFINITY, f64::min);
+    last.iter().all(|&m| m >= best)
+}
+
 /// The scales [`NEAR_CLIFF`] either side of `best` (the fastest swing at
 /// most) that no rollout in `tried` (scale, let-go) reached or passed:
 /// the let-go is checked there, and a jump between is taken to lie within
@@ -1154,6 +1177,8 @@ impl<'a> Aiming<'a> {
         let mut rollouts = 0;
         // Each rollout's scale and when its ball flew free.
         let mut let_go = Vec::new();
+        // Each rollout's miss, in order.
+        let mut misses = Vec::new();
         // A Newton step past the fastest swing is tried at the fastest first:
         // a step can overshoot; only a fastest swing that still falls short
         // makes the cup out of reach.
@@ -1187,6 +1212,7 @@ impl<'a> Aiming<'a> {
                 free_after * 1e3
             );
             let_go.push((scale, free_after));
+            misses.push(miss);
             if best.as_ref().is_none_or(|b| miss < b.miss) {
                 best = Some(Refined {
                     swing,
@@ -1200,6 +1226,13 @@ impl<'a> Aiming<'a> {
                 });
             }
             if miss < self.cfg.tolerance {
+                break;
+            }
+            if stalled(&misses) {
+                log::debug!(
+                    "no better swing in {NO_BETTER_IN_A_ROW} rollouts: the best is {:.4} off",
+                    best.as_ref().map_or(f64::NAN, |b| b.miss)
+                );
                 break;
             }
             // The scale's step moves the landing across too (the slope's
@@ -1734,6 +1767,22 @@ mod tests {
             assert!((a - b).norm() < 1e-6, "{a} against {b}");
             Ok(())
         })
+    }
+
+    #[test]
+    fn the_newton_steps_stop_after_rollouts_that_find_nothing_better() {
+        assert!(!stalled(&[]));
+        assert!(!stalled(&[0.02, 0.03]), "one better rollout before is needed");
+        assert!(!stalled(&[0.025, 0.0045, 0.0034, 0.0025]), "converging");
+        assert!(
+            !stalled(&[0.025, 0.0045, 0.0034, 0.0025, 0.0044]),
+            "one worse only"
+        );
+        assert!(stalled(&[0.025, 0.0045, 0.0034, 0.0025, 0.0044, 0.0046]));
+        assert!(
+            !stalled(&[0.025, 0.0045, 0.0034, 0.0025, 0.0044, 0.0024]),
+            "a better one"
+        );
     }
 
     #[test]
