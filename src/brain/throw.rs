@@ -13,7 +13,7 @@
 //!    hand's influence at release: Newton steps on the scale with the
 //!    flight model's slope, the aim turned for the miss across and for the
 //!    scale's own sideways pull; they stop within the tolerance, or once
-//!    [`NO_BETTER_IN_A_ROW`] rollouts find nothing better.
+//!    two rollouts in a row find nothing better.
 //!
 //! Release: the fingers are commanded open the gripper's nominal latency
 //! before the swing reaches its release state; the world's hand lets go
@@ -959,8 +959,9 @@ fn free_after(flight: &Option<ImaginedFlight>) -> f64 {
 /// millimetres (its ball rides the braking hand about 50 ms, and a scale
 /// 5e-4 apart lands 4 mm apart where the slope says 1.3): steps there chase
 /// that roughness, which the world has too but not the same, rather than
-/// the cup (a ten-cup regulation game's plans went on for all their 8
-/// rollouts, misses 2.5–4.6 mm, none better after the fourth).
+/// the cup (two of a ten-cup regulation game's first five plans went on
+/// for all their 8 rollouts, their misses after the fourth 2.2–6.9 mm, at
+/// best 0.13 mm better than the fourth's).
 const NO_BETTER_IN_A_ROW: usize = 2;
 
 /// Whether the last [`NO_BETTER_IN_A_ROW`] of `misses` (each rollout's, in
