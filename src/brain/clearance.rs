@@ -31,12 +31,18 @@ pub fn lowest_point(q: &Joints, table_z: f64) -> f64 {
 /// `clearance` above the table, checked every 0.02 rad of the largest joint
 /// change.
 pub fn move_is_clear(start: &Joints, goal: &Joints, table_z: f64, clearance: f64) -> bool {
+    poses_along(start, goal).all(|q| lowest_point(&q, table_z) >= clearance)
+}
+
+/// The poses of the straight joint-space move from `start` to `goal`, both
+/// ends included, every 0.02 rad of the largest joint change: where the
+/// checks of a move look.
+fn poses_along<'a>(start: &'a Joints, goal: &'a Joints) -> impl Iterator<Item = Joints> + 'a {
     let span = (0..6).map(|i| (goal[i] - start[i]).abs()).fold(0.0, f64::max);
     let n = (span / 0.02).ceil().max(1.0) as usize;
-    (0..=n).all(|k| {
+    (0..=n).map(move |k| {
         let s = k as f64 / n as f64;
-        let q: Joints = std::array::from_fn(|i| start[i] + s * (goal[i] - start[i]));
-        lowest_point(&q, table_z) >= clearance
+        std::array::from_fn(|i| start[i] + s * (goal[i] - start[i]))
     })
 }
 
@@ -66,14 +72,8 @@ pub fn distance_to_arm(q: &Joints, point: &Vector3<f64>) -> f64 {
 /// move from `start` to `goal`, checked every 0.02 rad of the largest
 /// joint change.
 pub fn closest_approach(start: &Joints, goal: &Joints, point: &Vector3<f64>) -> f64 {
-    let span = (0..6).map(|i| (goal[i] - start[i]).abs()).fold(0.0, f64::max);
-    let n = (span / 0.02).ceil().max(1.0) as usize;
-    (0..=n)
-        .map(|k| {
-            let s = k as f64 / n as f64;
-            let q: Joints = std::array::from_fn(|i| start[i] + s * (goal[i] - start[i]));
-            distance_to_arm(&q, point)
-        })
+    poses_along(start, goal)
+        .map(|q| distance_to_arm(&q, point))
         .fold(f64::INFINITY, f64::min)
 }
 
