@@ -235,6 +235,72 @@ fn a_window_renders_the_pixels_the_full_image_has_there() {
     assert_eq!(part.dimensions(), (64, 64));
 }
 
+/// Pruning a frame's scene for its view (`Renderer::set_pruning`, on by
+/// default: the geoms wholly outside the view left out, the floor drawn
+/// last) changes no pixel and no depth against MuJoCo's own drawing:
+/// windows all over the overhead image (some through the arm held over the
+/// table, some through the cups, balls and table edges), the whole
+/// broadcast view and its windows, each rendered both ways.
+#[test]
+fn pruning_a_frame_for_its_view_changes_no_pixel() {
+    let mut scene = Scene::load(BallKind::Seed).unwrap();
+    placement::set_up(&mut scene, 5, &PlacementConfig::default()).unwrap();
+    // The arm reaching out over the table, into the overhead view.
+    scene.set_arm_pose(&[0.3, -0.9, 1.2, -1.9, -1.57, 0.0]);
+    scene.sim.forward().unwrap();
+    let mut renderer = Renderer::new(scene.sim.model()).unwrap();
+    let mut both = |view: View, full: (u32, u32), window: Window| {
+        let mut frames = [true, false].map(|on| {
+            renderer.set_pruning(on);
+            renderer
+                .render_window(&scene.sim, view, full, window, true)
+                .unwrap()
+        });
+        let [(rgb_pruned, depth_pruned), (rgb_all, depth_all)] = &mut frames;
+        let differ = rgb_pruned
+            .pixels()
+            .zip(rgb_all.pixels())
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(differ, 0, "{window:?} of {full:?}: {differ} pixels differ");
+        let (dc, da) = (depth_pruned.take().unwrap(), depth_all.take().unwrap());
+        assert!(
+            dc.as_raw() == da.as_raw(),
+            "{window:?} of {full:?}: the depth differs"
+        );
+    };
+    let overhead = View::Fixed(scene.ids.overhead);
+    for y in (0..960 - 96).step_by(110) {
+        for x in (0..1280 - 96).step_by(110) {
+            both(
+                overhead,
+                (1280, 960),
+                Window {
+                    x,
+                    y,
+                    width: 96,
+                    height: 96,
+                },
+            );
+        }
+    }
+    both(overhead, (640, 480), Window::full(640, 480));
+    let broadcast = View::Fixed(scene.ids.broadcast);
+    both(broadcast, (640, 480), Window::full(640, 480));
+    for (x, y) in [(0, 0), (300, 200), (520, 380)] {
+        both(
+            broadcast,
+            (640, 480),
+            Window {
+                x,
+                y,
+                width: 120,
+                height: 100,
+            },
+        );
+    }
+}
+
 #[test]
 fn window_around_a_point_is_aligned_and_cut_to_the_image() {
     let w = Window::around([100.3, 50.7], 20.0, (640, 480), 4).unwrap();

@@ -102,6 +102,9 @@ pub struct Renderer {
     /// Fingerprint of the model the context was made for.
     layout: (usize, usize, usize),
     depth_range: (f64, f64),
+    /// Whether each frame's scene is pruned for its view (see
+    /// [`Renderer::set_pruning`]).
+    pruning: bool,
 }
 
 impl Renderer {
@@ -160,7 +163,20 @@ impl Renderer {
             max_size,
             layout: (model.ngeom(), model.ncam(), model.nbody()),
             depth_range: model.depth_range(),
+            pruning: true,
         })
+    }
+
+    /// Whether each frame's scene is pruned for its view before it is drawn
+    /// (on by default): the model's geoms that lie wholly outside the view
+    /// are left out, and the planes (the floor) drawn after the other
+    /// opaque geoms, so that where the table hides them they fail the
+    /// depth test instead of being shaded. The pixels and depths are the
+    /// same either way; a small window draws far fewer geoms (llvmpipe
+    /// spends a window's time on its draw calls, not its pixels). Off only
+    /// to compare with MuJoCo's own drawing.
+    pub fn set_pruning(&mut self, on: bool) {
+        self.pruning = on;
     }
 
     /// What drives the GL context.
@@ -308,6 +324,7 @@ impl Renderer {
                 window.y as i32,
                 width as i32,
                 height as i32,
+                i32::from(self.pruning),
                 rgb.as_mut_ptr(),
                 depth_ptr,
             )

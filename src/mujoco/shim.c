@@ -1,6 +1,7 @@
 // See shim.h. Built by build.rs with `cc`.
 #include "shim.h"
 
+#include <math.h>
 #include <setjmp.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -196,14 +197,92 @@ static void narrow_frustum(mjvScene* scn, int full_width, int full_height, int x
   }
 }
 
+// Whether a sphere (centre p, radius r) lies wholly outside the view volume
+// that camera c has in a width x height viewport, widened by `pixels` on
+// every side: mjr_render's projection, glFrustum(centre -+ half width,
+// bottom, top, near, far) with the half width from the viewport's aspect.
+// At most this many opaque planes are moved to the end of the draw order.
+#define PLANES_LAST 8
+
+static int outside_view(const mjvGLCamera* c, int width, int height, float pixels,
+                        const float p[3], float r) {
+  const float* f = c->forward;
+  const float* u = c->up;
+  float right[3] = {f[1] * u[2] - f[2] * u[1], f[2] * u[0] - f[0] * u[2],
+                    f[0] * u[1] - f[1] * u[0]};
+  float d[3] = {p[0] - c->pos[0], p[1] - c->pos[1], p[2] - c->pos[2]};
+  float x = d[0] * right[0] + d[1] * right[1] + d[2] * right[2];
+  float y = d[0] * u[0] + d[1] * u[1] + d[2] * u[2];
+  float z = d[0] * f[0] + d[1] * f[1] + d[2] * f[2];
+  float n = c->frustum_near;
+  float pixel = (c->frustum_top - c->frustum_bottom) / (float)height;
+  float half = 0.5f * (float)width * pixel + pixels * pixel;
+  float left = c->frustum_center - half, rightmost = c->frustum_center + half;
+  float bottom = c->frustum_bottom - pixels * pixel, top = c->frustum_top + pixels * pixel;
+  // Each side plane passes through the eye; its outward distance.
+  if ((n * x - rightmost * z) / sqrtf(n * n + rightmost * rightmost) > r) return 1;
+  if ((left * z - n * x) / sqrtf(n * n + left * left) > r) return 1;
+  if ((n * y - top * z) / sqrtf(n * n + top * top) > r) return 1;
+  if ((bottom * z - n * y) / sqrtf(n * n + bottom * bottom) > r) return 1;
+  return z < n - r || z > c->frustum_far + r;
+}
+
+// Prepares the scene for a frame that only fills pixels: leaves out the
+// model's solid geoms that lie wholly outside the view, and draws the
+// planes (the floor) after the other opaque geoms. llvmpipe spends a small
+// window's time on its draw calls (the scene's 400-odd geoms), not its
+// pixels; and a plane drawn first is shaded wherever it lies under the
+// table top, a plane drawn after it fails the depth test there and is not.
+// The image is the same bit for bit (tested): a geom outside the view
+// makes no pixel, and the opaque geoms' order decides nothing where no two
+// surfaces meet at the same depth (transparent ones are drawn later,
+// sorted, either way). Conservative: each geom's bounding sphere (its
+// model rbound), widened by half the eyes' distance (mjr_render draws a
+// mono frame from their average) and tested against the view volume
+// widened by two pixels; planes, decor and geoms without a bound stay.
+static void prune_for_view(mjvScene* scn, int width, int height) {
+  const mjvGLCamera* e = scn->camera;
+  mjvGLCamera c = mjv_averageCamera(e, e + 1);
+  float dx = e[0].pos[0] - e[1].pos[0], dy = e[0].pos[1] - e[1].pos[1],
+        dz = e[0].pos[2] - e[1].pos[2];
+  float eyes = 0.5f * sqrtf(dx * dx + dy * dy + dz * dz);
+  mjvGeom planes[PLANES_LAST];
+  int kept = 0, nplanes = 0;
+  for (int i = 0; i < scn->ngeom; i++) {
+    const mjvGeom* g = scn->geoms + i;
+    int bounded = g->objtype == mjOBJ_GEOM && g->type >= mjGEOM_SPHERE &&
+                  g->type <= mjGEOM_MESH && g->modelrbound > 0;
+    if (bounded && outside_view(&c, width, height, 2.0f, g->pos,
+                                1.001f * g->modelrbound + eyes + 1e-4f)) {
+      continue;
+    }
+    if (g->type == mjGEOM_PLANE && g->rgba[3] >= 1.0f && nplanes < PLANES_LAST) {
+      planes[nplanes++] = *g;
+      continue;
+    }
+    if (kept != i) {
+      scn->geoms[kept] = *g;
+    }
+    kept++;
+  }
+  for (int i = 0; i < nplanes; i++) {
+    scn->geoms[kept++] = planes[i];
+  }
+  scn->ngeom = kept;
+}
+
 int bp_render_offscreen(const mjModel* m, mjData* d, const mjvOption* opt, mjvCamera* cam,
                         mjvScene* scn, mjrContext* con, int full_width, int full_height,
-                        int x, int y, int width, int height, unsigned char* rgb, float* depth) {
+                        int x, int y, int width, int height, int prune, unsigned char* rgb,
+                        float* depth) {
   mjrRect viewport = {0, 0, width, height};
   GUARDED(
     mjv_updateScene(m, d, opt, NULL, cam, mjCAT_ALL, scn);
     if (x != 0 || y != 0 || width != full_width || height != full_height) {
       narrow_frustum(scn, full_width, full_height, x, y, width, height);
+    }
+    if (prune) {
+      prune_for_view(scn, width, height);
     }
     mjr_setBuffer(mjFB_OFFSCREEN, con);
     mjr_render(viewport, scn, con);

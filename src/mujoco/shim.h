@@ -49,9 +49,12 @@ int bp_make_context(const mjModel* m, mjrContext* con, int fontscale);
 // (from the top) of a `full_width` x `full_height` image, and reads it
 // back (bottom row first); `depth` may be NULL. The window is the full
 // image's frustum cut down to it (as a camera's region of interest), so
-// its pixels are those the full image has there.
+// its pixels are those the full image has there. With `prune` set, the
+// model's geoms wholly outside the window's view are left out and the
+// planes drawn last (the same pixels, less work).
 int bp_render_offscreen(const mjModel* m, mjData* d, const mjvOption* opt, mjvCamera* cam,
                         mjvScene* scn, mjrContext* con, int full_width, int full_height,
-                        int x, int y, int width, int height, unsigned char* rgb, float* depth);
+                        int x, int y, int width, int height, int prune, unsigned char* rgb,
+                        float* depth);
 
 #endif
