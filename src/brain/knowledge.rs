@@ -12,10 +12,12 @@ use crate::brain::kinematics::{self, Joints};
 use crate::brain::limits::Limits;
 use crate::error::Result;
 use crate::layout::{CupSpec, Layout, Table};
+use crate::mujoco::Model;
 use crate::plant::equipment::{self, Side};
 use crate::plant::mjcf::MjcfSource;
 use crate::plant::{BallKind, Scene};
 use nalgebra::Vector3;
+use std::sync::{Mutex, PoisonError};
 
 /// Where the arm waits while the camera looks: out of the overhead
 /// camera's view of the balls, and near the poses that reach them. The
@@ -118,8 +120,32 @@ pub fn load_model(ball: BallKind, table: Table) -> Result<Scene> {
         table,
         ..Layout::default()
     };
-    let model = equipment::load(&MjcfSource::current(), ball, layout, Side::Brain)?;
+    let model = match MjcfSource::current() {
+        MjcfSource::Embedded => compiled_once(ball, layout)?,
+        // A tree on disk is read each time: edits to it are seen.
+        source => equipment::load(&source, ball, layout, Side::Brain)?,
+    };
     Scene::from_model(model, ball)
+}
+
+/// The brain's models of the MJCF built into the binary, compiled once a
+/// process: an episode loads its own model three times (its knowledge, its
+/// planner's twin and its latency test's twin), and a sweep every episode.
+static COMPILED: Mutex<Vec<((BallKind, Table), Model)>> = Mutex::new(Vec::new());
+
+/// A copy (`mj_copyModel`: the same values, bit for bit) of the brain's
+/// model of the built-in MJCF for `ball` on `layout`'s table, compiled the
+/// first time it is asked for.
+fn compiled_once(ball: BallKind, layout: Layout) -> Result<Model> {
+    let key = (ball, layout.table);
+    let mut compiled = COMPILED.lock().unwrap_or_else(PoisonError::into_inner);
+    if let Some((_, model)) = compiled.iter().find(|(k, _)| *k == key) {
+        return model.try_clone();
+    }
+    let model = equipment::load(&MjcfSource::Embedded, ball, layout, Side::Brain)?;
+    let copy = model.try_clone()?;
+    compiled.push((key, model));
+    Ok(copy)
 }
 
 /// Rim centres of the stock rack the robot is told about (0 = apex).
