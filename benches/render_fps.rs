@@ -1,6 +1,6 @@
 //! Frames per second of `Renderer::render` for the overhead camera, with the
-//! GL back end `MUJOCO_GL` names, and of a calibration-sized window (112 ×
-//! 112 of the 1280 × 960 image, around a ball) and of the whole image, each
+//! GL back end `MUJOCO_GL` names, and of a calibration-sized window (113 ×
+//! 113 of the 1280 × 960 image, around a ball) and of the whole image, each
 //! with its scene pruned for the view (`Renderer::set_pruning`) against
 //! drawn as MuJoCo draws it, alternating in this process. Run by
 //! `benches/render_fps.sh`, which runs EGL and OSMesa in the same script.

@@ -197,13 +197,13 @@ static void narrow_frustum(mjvScene* scn, int full_width, int full_height, int x
   }
 }
 
+// At most this many opaque planes are moved to the end of the draw order.
+#define PLANES_LAST 8
+
 // Whether a sphere (centre p, radius r) lies wholly outside the view volume
 // that camera c has in a width x height viewport, widened by `pixels` on
 // every side: mjr_render's projection, glFrustum(centre -+ half width,
 // bottom, top, near, far) with the half width from the viewport's aspect.
-// At most this many opaque planes are moved to the end of the draw order.
-#define PLANES_LAST 8
-
 static int outside_view(const mjvGLCamera* c, int width, int height, float pixels,
                         const float p[3], float r) {
   const float* f = c->forward;
@@ -229,7 +229,7 @@ static int outside_view(const mjvGLCamera* c, int width, int height, float pixel
 
 // Prepares the scene for a frame that only fills pixels: leaves out the
 // model's solid geoms that lie wholly outside the view, and draws the
-// planes (the floor) after the other opaque geoms. llvmpipe spends a small
+// opaque, matte planes (the floor) after the other opaque geoms. llvmpipe spends a small
 // window's time on its draw calls (the scene's 400-odd geoms), not its
 // pixels; and a plane drawn first is shaded wherever it lies under the
 // table top, a plane drawn after it fails the depth test there and is not.
@@ -256,7 +256,9 @@ static void prune_for_view(mjvScene* scn, int width, int height) {
                                 1.001f * g->modelrbound + eyes + 1e-4f)) {
       continue;
     }
-    if (g->type == mjGEOM_PLANE && g->rgba[3] >= 1.0f && nplanes < PLANES_LAST) {
+    // Opaque and matte only: a reflective plane is drawn in its own passes.
+    if (g->type == mjGEOM_PLANE && g->rgba[3] >= 1.0f && g->reflectance == 0.0f &&
+        nplanes < PLANES_LAST) {
       planes[nplanes++] = *g;
       continue;
     }
