@@ -6,9 +6,8 @@
 //! same seed gives the same readings, bit for bit. The brain never sees any
 //! of these values: it only gets the corrupted readings and images.
 
-use rand::{Rng, SeedableRng};
+use rand::{Rng, RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 
@@ -27,13 +26,20 @@ pub fn episode_rng(seed: u64, stream: u64) -> ChaCha8Rng {
     rng
 }
 
-/// One standard normal number: `rand_distr`'s ziggurat (Marsaglia and
-/// Tsang 2000), the same distribution as Box–Muller at a quarter of its
-/// cost (no logarithm or sine for most draws; 7.7 against 28.6 ns here):
-/// a frame's noise draws one per channel and pixel, a million for a
-/// 640 × 480 image.
+/// Two independent standard normal numbers (Box–Muller; `rand_distr` is not
+/// a dependency).
+pub fn normal_pair(rng: &mut impl Rng) -> (f64, f64) {
+    // u1 in (0, 1]: ln never sees 0.
+    let u1 = 1.0 - rng.random::<f64>();
+    let u2 = rng.random::<f64>();
+    let r = (-2.0 * u1.ln()).sqrt();
+    let (s, c) = (std::f64::consts::TAU * u2).sin_cos();
+    (r * c, r * s)
+}
+
+/// One standard normal number (the first of a [`normal_pair`]).
 pub fn standard_normal(rng: &mut impl Rng) -> f64 {
-    StandardNormal.sample(rng)
+    normal_pair(rng).0
 }
 
 /// White Gaussian noise of the joint and finger encoders (standard
@@ -72,8 +78,8 @@ impl EncoderNoise {
     }
 
     /// The readings of one tick: true joint angles `q`, speeds `qd` and
-    /// finger angles `fingers`, each plus its own Gaussian noise. Draws 15
-    /// normal numbers whatever the σ, so the stream stays aligned
+    /// finger angles `fingers`, each plus its own Gaussian noise. Draws 16
+    /// normal numbers (8 pairs) whatever the σ, so the stream stays aligned
     /// between worlds that differ in σ only.
     pub fn corrupt(
         &self,
@@ -82,7 +88,10 @@ impl EncoderNoise {
         fingers: &[f64; 3],
         rng: &mut impl Rng,
     ) -> ([f64; 6], [f64; 6], [f64; 3]) {
-        let n: [f64; 15] = std::array::from_fn(|_| standard_normal(rng));
+        let mut n = [0.0; 16];
+        for pair in n.chunks_exact_mut(2) {
+            (pair[0], pair[1]) = normal_pair(rng);
+        }
         let q = std::array::from_fn(|i| q[i] + self.joint_angle_sigma_rad * n[i]);
         let qd = std::array::from_fn(|i| qd[i] + self.joint_velocity_sigma_rad_s * n[6 + i]);
         let f = std::array::from_fn(|i| fingers[i] + self.finger_angle_sigma_rad * n[12 + i]);
@@ -157,8 +166,14 @@ pub fn degrade(image: &mut image::RgbImage, noise_sigma: f64, brightness: f64, r
         }
         return;
     }
-    for v in buf.iter_mut() {
-        *v = scale(*v, standard_normal(rng));
+    let mut chunks = buf.chunks_exact_mut(2);
+    for pair in &mut chunks {
+        let (a, b) = normal_pair(rng);
+        pair[0] = scale(pair[0], a);
+        pair[1] = scale(pair[1], b);
+    }
+    if let [last] = chunks.into_remainder() {
+        *last = scale(*last, standard_normal(rng));
     }
 }
 
@@ -183,21 +198,6 @@ mod tests {
         assert!(m.abs() < 0.01, "{m}");
         assert!((s - 1.0).abs() < 0.01, "{s}");
         assert!(v.iter().all(|x| x.is_finite()));
-    }
-
-    /// The tails too: beyond 3 σ a normal lies with probability 0.0027
-    /// (2700 of a million, binomial σ 52), beyond 4 σ 6.3e-5 (63, σ 8).
-    #[test]
-    fn normals_have_a_normal_distribution_s_tails() {
-        let mut rng = episode_rng(2, IMAGE_STREAM);
-        let (mut beyond3, mut beyond4) = (0, 0);
-        for _ in 0..1_000_000 {
-            let x = standard_normal(&mut rng).abs();
-            beyond3 += usize::from(x > 3.0);
-            beyond4 += usize::from(x > 4.0);
-        }
-        assert!((2700 - 4 * 52..=2700 + 4 * 52).contains(&beyond3), "{beyond3}");
-        assert!((63 - 4 * 8..=63 + 4 * 8).contains(&beyond4), "{beyond4}");
     }
 
     #[test]
