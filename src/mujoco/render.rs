@@ -169,9 +169,9 @@ impl Renderer {
 
     /// Whether each frame's scene is pruned for its view before it is drawn
     /// (on by default): the model's geoms that lie wholly outside the view
-    /// are left out, and the planes (the floor) drawn after the other
-    /// opaque geoms, so that where the table hides them they fail the
-    /// depth test instead of being shaded. The pixels and depths are the
+    /// are left out, and the opaque, matte planes (the floor) drawn after
+    /// the other opaque geoms, so that where the table hides them they
+    /// fail the depth test instead of being shaded. The pixels and depths are the
     /// same either way; a small window draws far fewer geoms (llvmpipe
     /// spends a window's time on its draw calls, not its pixels). Off only
     /// to compare with MuJoCo's own drawing.
