@@ -41,12 +41,12 @@ fn main() -> anyhow::Result<()> {
         "{desc}: {w}x{h}: {:.1} frames/s (render only)",
         frames as f64 / (secs - step_secs).max(1e-9)
     );
-    window_ms(&scene, &mut renderer, &desc, frames)
+    pruning_ms(&scene, &mut renderer, &desc, frames)
 }
 
 /// Milliseconds a calibration-sized window and the whole 640 × 480 image
 /// take, pruned and not, `frames` of each, alternating.
-fn window_ms(scene: &Scene, renderer: &mut Renderer, desc: &str, frames: u32) -> anyhow::Result<()> {
+fn pruning_ms(scene: &Scene, renderer: &mut Renderer, desc: &str, frames: u32) -> anyhow::Result<()> {
     let (w, h) = (1280, 960);
     let camera = PinholeCamera::from_model(&scene.sim, scene.ids.overhead, w, h);
     let ball = camera

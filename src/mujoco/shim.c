@@ -200,38 +200,65 @@ static void narrow_frustum(mjvScene* scn, int full_width, int full_height, int x
 // At most this many opaque planes are moved to the end of the draw order.
 #define PLANES_LAST 8
 
-// Whether a sphere (centre p, radius r) lies wholly outside the view volume
-// that camera c has in a width x height viewport, widened by `pixels` on
-// every side: mjr_render's projection, glFrustum(centre -+ half width,
-// bottom, top, near, far) with the half width from the viewport's aspect.
-static int outside_view(const mjvGLCamera* c, int width, int height, float pixels,
-                        const float p[3], float r) {
+// The view volume of camera c in a width x height viewport, widened by
+// `pixels` on every side: mjr_render's projection, glFrustum(centre -+ half
+// width, bottom, top, near, far) with the half width from the viewport's
+// aspect, in the camera's frame. Made once a frame, tested once a geom.
+typedef struct {
+  float pos[3], right[3], up[3], forward[3];
+  float near, far, left, rightmost, bottom, top;
+  // The lengths of the side planes' normals (each plane passes the eye).
+  float right_norm, left_norm, top_norm, bottom_norm;
+} ViewVolume;
+
+static ViewVolume view_volume(const mjvGLCamera* c, int width, int height, float pixels) {
+  ViewVolume v;
   const float* f = c->forward;
   const float* u = c->up;
-  float right[3] = {f[1] * u[2] - f[2] * u[1], f[2] * u[0] - f[0] * u[2],
-                    f[0] * u[1] - f[1] * u[0]};
-  float d[3] = {p[0] - c->pos[0], p[1] - c->pos[1], p[2] - c->pos[2]};
-  float x = d[0] * right[0] + d[1] * right[1] + d[2] * right[2];
-  float y = d[0] * u[0] + d[1] * u[1] + d[2] * u[2];
-  float z = d[0] * f[0] + d[1] * f[1] + d[2] * f[2];
+  for (int i = 0; i < 3; i++) {
+    v.pos[i] = c->pos[i];
+    v.up[i] = u[i];
+    v.forward[i] = f[i];
+  }
+  v.right[0] = f[1] * u[2] - f[2] * u[1];
+  v.right[1] = f[2] * u[0] - f[0] * u[2];
+  v.right[2] = f[0] * u[1] - f[1] * u[0];
   float n = c->frustum_near;
   float pixel = (c->frustum_top - c->frustum_bottom) / (float)height;
   float half = 0.5f * (float)width * pixel + pixels * pixel;
-  float left = c->frustum_center - half, rightmost = c->frustum_center + half;
-  float bottom = c->frustum_bottom - pixels * pixel, top = c->frustum_top + pixels * pixel;
-  // Each side plane passes through the eye; its outward distance.
-  if ((n * x - rightmost * z) / sqrtf(n * n + rightmost * rightmost) > r) return 1;
-  if ((left * z - n * x) / sqrtf(n * n + left * left) > r) return 1;
-  if ((n * y - top * z) / sqrtf(n * n + top * top) > r) return 1;
-  if ((bottom * z - n * y) / sqrtf(n * n + bottom * bottom) > r) return 1;
-  return z < n - r || z > c->frustum_far + r;
+  v.near = n;
+  v.far = c->frustum_far;
+  v.left = c->frustum_center - half;
+  v.rightmost = c->frustum_center + half;
+  v.bottom = c->frustum_bottom - pixels * pixel;
+  v.top = c->frustum_top + pixels * pixel;
+  v.right_norm = sqrtf(n * n + v.rightmost * v.rightmost);
+  v.left_norm = sqrtf(n * n + v.left * v.left);
+  v.top_norm = sqrtf(n * n + v.top * v.top);
+  v.bottom_norm = sqrtf(n * n + v.bottom * v.bottom);
+  return v;
+}
+
+// Whether a sphere (centre p, radius r) lies wholly outside the volume v.
+static int outside_view(const ViewVolume* v, const float p[3], float r) {
+  float d[3] = {p[0] - v->pos[0], p[1] - v->pos[1], p[2] - v->pos[2]};
+  float x = d[0] * v->right[0] + d[1] * v->right[1] + d[2] * v->right[2];
+  float y = d[0] * v->up[0] + d[1] * v->up[1] + d[2] * v->up[2];
+  float z = d[0] * v->forward[0] + d[1] * v->forward[1] + d[2] * v->forward[2];
+  float n = v->near;
+  // Each side plane's outward distance.
+  if ((n * x - v->rightmost * z) / v->right_norm > r) return 1;
+  if ((v->left * z - n * x) / v->left_norm > r) return 1;
+  if ((n * y - v->top * z) / v->top_norm > r) return 1;
+  if ((v->bottom * z - n * y) / v->bottom_norm > r) return 1;
+  return z < n - r || z > v->far + r;
 }
 
 // Prepares the scene for a frame that only fills pixels: leaves out the
 // model's solid geoms that lie wholly outside the view, and draws the
-// opaque, matte planes (the floor) after the other opaque geoms. llvmpipe spends a small
-// window's time on its draw calls (the scene's 400-odd geoms), not its
-// pixels; and a plane drawn first is shaded wherever it lies under the
+// opaque, matte planes (the floor) after the other opaque geoms. llvmpipe
+// spends a small window's time on its draw calls (the scene's 400-odd
+// geoms), not its pixels; and a plane drawn first is shaded wherever it lies under the
 // table top, a plane drawn after it fails the depth test there and is not.
 // The image is the same bit for bit (tested): a geom outside the view
 // makes no pixel, and the opaque geoms' order decides nothing where no two
@@ -243,6 +270,7 @@ static int outside_view(const mjvGLCamera* c, int width, int height, float pixel
 static void prune_for_view(mjvScene* scn, int width, int height) {
   const mjvGLCamera* e = scn->camera;
   mjvGLCamera c = mjv_averageCamera(e, e + 1);
+  ViewVolume view = view_volume(&c, width, height, 2.0f);
   float dx = e[0].pos[0] - e[1].pos[0], dy = e[0].pos[1] - e[1].pos[1],
         dz = e[0].pos[2] - e[1].pos[2];
   float eyes = 0.5f * sqrtf(dx * dx + dy * dy + dz * dz);
@@ -252,8 +280,7 @@ static void prune_for_view(mjvScene* scn, int width, int height) {
     const mjvGeom* g = scn->geoms + i;
     int bounded = g->objtype == mjOBJ_GEOM && g->type >= mjGEOM_SPHERE &&
                   g->type <= mjGEOM_MESH && g->modelrbound > 0;
-    if (bounded && outside_view(&c, width, height, 2.0f, g->pos,
-                                1.001f * g->modelrbound + eyes + 1e-4f)) {
+    if (bounded && outside_view(&view, g->pos, 1.001f * g->modelrbound + eyes + 1e-4f)) {
       continue;
     }
     // Opaque and matte only: a reflective plane is drawn in its own passes.
