@@ -2,7 +2,10 @@
 # Issue 11's throughput ratios, each against its reference in the same run:
 #  - the brain's overhead: a whole `play` episode's wall time against the
 #    wall time its world spent stepping (the same episode's steps, timed in
-#    the same process: `world_step_s`);
+#    the same process: `world_step_s`); each `play` is a process of its
+#    own, so its episode pays what a process pays once (the first frame's
+#    shaders, the colour tables). The same ratio per episode of the
+#    `sweep --jobs 1` below, one process, is the episode's own;
 #  - `sweep --jobs 2` against `--jobs 1` on the same episodes (the ideal is
 #    the number of free cores), 4 x EPISODES of them: the last episode of a
 #    sweep runs alone while the other worker idles, half an episode's time
@@ -43,8 +46,14 @@ for size in $((2 * n)) $((4 * n)); do
     echo "$size $jobs $start $end" >> "$tmp/sweeps"
   done
 done
-python3 - "$tmp/sweeps" "$(nproc)" <<'PY'
-import sys
+python3 - "$tmp/sweeps" "$(nproc)" "$tmp/sweep_$((4 * n))_1.jsonl" <<'PY'
+import json, statistics, sys
+lines = [json.loads(l) for l in open(sys.argv[3])]
+lines = [l for l in lines if l.get("world_step_s")]
+over = [l["wall_time_s"] / l["world_step_s"] for l in lines]
+wall = [l["wall_time_s"] for l in lines]
+print(f"sweep --jobs 1, {len(lines)} realistic episodes in one process: wall {statistics.median(wall):.2f} s an episode "
+      f"(median), brain overhead median {statistics.median(over):.2f}x (range {min(over):.2f}-{max(over):.2f}); goal <= 1.3x")
 rows = [l.split() for l in open(sys.argv[1])]
 t = {(int(n), int(j)): float(e) - float(s) for n, j, s, e in rows}
 for n in sorted({n for n, _ in t}):

@@ -190,6 +190,9 @@ fn sweep_shards_merge_into_one_summary() {
         assert!(l["sim_time_s"].as_f64().unwrap() > 0.0 && l["wall_time_s"].as_f64().unwrap() > 0.0);
         let share = l["step_share"].as_f64().unwrap();
         assert!(share > 0.0 && share <= 1.0, "{l}");
+        // The world's own stepping is part of the episode's wall time.
+        let world = l["world_step_s"].as_f64().unwrap();
+        assert!(world > 0.0 && world < l["wall_time_s"].as_f64().unwrap(), "{l}");
     }
     let out = beerpong(&["summarize", a.to_str().unwrap(), b.to_str().unwrap(), "--json"]);
     assert!(out.status.success());

@@ -44,6 +44,11 @@ pub struct EpisodeLine {
     pub sim_time_s: Option<f64>,
     #[serde(default)]
     pub step_share: Option<f64>,
+    /// Wall time (s) the episode's world spent stepping
+    /// ([`PlayReport::world_step_s`]; absent in lines written before it was
+    /// recorded): `wall_time_s / world_step_s` is the brain's overhead.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub world_step_s: Option<f64>,
     /// The plan's imagined swings ([`PlayReport::rollouts`]; absent in
     /// lines written before it was recorded).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -76,6 +81,7 @@ impl EpisodeLine {
             wall_time_s: Some(r.wall_time_s),
             sim_time_s: Some(r.sim_time_s),
             step_share: Some(r.step_share),
+            world_step_s: Some(r.world_step_s),
             rollouts: Some(r.rollouts),
             error: None,
             world: r.world.clone(),
@@ -221,6 +227,7 @@ pub fn run(
                 wall_time_s: None,
                 sim_time_s: None,
                 step_share: None,
+                world_step_s: None,
                 rollouts: None,
                 error: Some(e.to_string()),
                 world: world.drawn().cloned(),
@@ -366,6 +373,7 @@ mod tests {
             wall_time_s: Some(1.0),
             sim_time_s: Some(4.0),
             step_share: Some(0.5),
+            world_step_s: Some(0.6),
             rollouts: Some(7),
             error: None,
             world: None,
