@@ -12,6 +12,7 @@
 //! ```
 
 mod ball_boy;
+pub mod box_muller;
 pub mod placement;
 pub mod rerack;
 pub mod scoring;
