@@ -30,6 +30,7 @@ lint: setup
 bench: setup
 	benches/step_speed.sh mjcf/scene.xml 20000 7
 	benches/throughput.sh 10
+	$(CARGO) bench -q --bench noise -- 5
 
 # Re-records the regression trajectories in tests/data/ (when behaviour
 # changes on purpose): seed ball at cups 0, 3, 5; ping-pong ball at 0, 1, 2.

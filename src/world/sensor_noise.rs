@@ -197,6 +197,26 @@ pub fn degrade(image: &mut image::RgbImage, noise_sigma: f64, brightness: f64, r
     }
 }
 
+/// [`degrade`] as it was made before its fast path, libm's normal pair
+/// for every two channels: the levels it must match bit for bit (its
+/// tests), and the reference its speed is measured against
+/// (`benches/noise.rs`).
+pub fn degrade_with_libm(image: &mut image::RgbImage, noise_sigma: f64, brightness: f64, rng: &mut impl Rng) {
+    if noise_sigma == 0.0 && brightness == 1.0 {
+        return;
+    }
+    let level = |v: u8, n: f64| f64::from(v) * brightness + noise_sigma * n;
+    let buf: &mut [u8] = image;
+    let mut chunks = buf.chunks_exact_mut(2);
+    for pair in &mut chunks {
+        let (a, b) = normal_pair(rng);
+        (pair[0], pair[1]) = (grey(level(pair[0], a)), grey(level(pair[1], b)));
+    }
+    if let [last] = chunks.into_remainder() {
+        *last = grey(level(*last, standard_normal(rng)));
+    }
+}
+
 /// A block's levels from the approximate pairs `near` ([`box_muller::
 /// approx_block`]), if every one is sure to be the exact pair's (else the
 /// block is left as it was): all at once, without branches.
@@ -365,26 +385,6 @@ mod tests {
         assert_eq!(latency_ticks(f64::NAN, 0.001), 0);
     }
 
-    /// The camera's levels as they were made before [`degrade`]'s fast
-    /// path: libm's normal pair for every two channels.
-    fn degrade_exactly(image: &mut image::RgbImage, noise_sigma: f64, brightness: f64, rng: &mut impl Rng) {
-        let scale = |v: u8, n: f64| {
-            (f64::from(v) * brightness + noise_sigma * n)
-                .round()
-                .clamp(0.0, 255.0) as u8
-        };
-        let buf: &mut [u8] = image;
-        let mut chunks = buf.chunks_exact_mut(2);
-        for pair in &mut chunks {
-            let (a, b) = normal_pair(rng);
-            pair[0] = scale(pair[0], a);
-            pair[1] = scale(pair[1], b);
-        }
-        if let [last] = chunks.into_remainder() {
-            *last = scale(*last, standard_normal(rng));
-        }
-    }
-
     #[test]
     fn degraded_levels_are_libm_s_bit_for_bit() {
         let (w, h) = (321, 241); // an odd number of channels: the remainder too
@@ -404,7 +404,7 @@ mod tests {
             for seed in 0..3 {
                 let (mut fast, mut exact) = (image.clone(), image.clone());
                 degrade(&mut fast, sigma, brightness, &mut episode_rng(seed, IMAGE_STREAM));
-                degrade_exactly(
+                degrade_with_libm(
                     &mut exact,
                     sigma,
                     brightness,
