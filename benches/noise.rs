@@ -1,4 +1,4 @@
-//! The camera's image noise (`world::sensor_noise::degrade`, approximate
+//! The camera's image noise (`world::camera_noise::degrade`, approximate
 //! Box–Muller pairs with libm's exact ones where a level could round
 //! differently) against libm's pair for every two channels
 //! (`degrade_with_libm`), on the same 640 × 480 image and stream, rounds
@@ -6,7 +6,8 @@
 //!
 //! Usage: cargo bench --bench noise -- [ROUNDS]
 
-use beerpong::world::sensor_noise::{IMAGE_STREAM, degrade, degrade_with_libm, episode_rng};
+use beerpong::world::camera_noise::{degrade, degrade_with_libm};
+use beerpong::world::sensor_noise::{IMAGE_STREAM, episode_rng};
 use std::time::Instant;
 
 /// Milliseconds `f` takes on a fresh copy of `image`, averaged over 10 runs,

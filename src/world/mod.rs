@@ -13,6 +13,7 @@
 
 mod ball_boy;
 pub mod box_muller;
+pub mod camera_noise;
 pub mod placement;
 pub mod rerack;
 pub mod scoring;
@@ -217,7 +218,7 @@ impl Body for World {
         let view = View::Fixed(overhead);
         let (mut image, _) = renderer.render_window(&self.scene.sim, view, (width, height), window, false)?;
         let s = &mut self.sensors;
-        sensor_noise::degrade(
+        camera_noise::degrade(
             &mut image,
             s.image_noise_sigma,
             s.image_brightness,

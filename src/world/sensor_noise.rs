@@ -1,8 +1,9 @@
 //! The world's side of imperfect sensors and actuators, as pure building
-//! blocks: encoder noise, a command delay line and the camera image's noise
-//! and brightness. Their parameters are drawn per episode
-//! ([`crate::world::uncertainty::WorldDraw`]); the per-reading noise comes from a
-//! ChaCha8 stream of the episode seed of its own ([`episode_rng`]), so the
+//! blocks: encoder noise, a command delay line and the normal numbers of
+//! the camera image's noise ([`crate::world::camera_noise`]). Their
+//! parameters are drawn per episode
+//! ([`crate::world::uncertainty::WorldDraw`]); the per-reading noise comes
+//! from a ChaCha8 stream of the episode seed of its own ([`episode_rng`]), so the
 //! same seed gives the same readings, bit for bit. The brain never sees any
 //! of these values: it only gets the corrupted readings and images.
 
@@ -36,7 +37,7 @@ pub fn normal_pair(rng: &mut impl Rng) -> (f64, f64) {
 
 /// The two uniform numbers of a [`normal_pair`]: u1 in (0, 1] (ln never
 /// sees 0) and u2 in [0, 1).
-fn uniforms(rng: &mut impl Rng) -> (f64, f64) {
+pub(crate) fn uniforms(rng: &mut impl Rng) -> (f64, f64) {
     let u1 = 1.0 - rng.random::<f64>();
     (u1, rng.random::<f64>())
 }
@@ -149,145 +150,6 @@ impl<T: Clone> CommandDelay<T> {
     }
 }
 
-/// What the camera makes of a rendered image: every channel scaled by
-/// `brightness` (the room's light against the nominal), plus white Gaussian
-/// noise of `noise_sigma` grey levels per channel and pixel, rounded and
-/// clamped to 0–255. `brightness = 1` and `noise_sigma = 0` leave the image
-/// as it is (and draw nothing from `rng`).
-///
-/// The levels are those of [`normal_pair`]'s numbers, bit for bit, though
-/// most are rounded from [`box_muller::approx`]'s: where its bound cannot
-/// cross a rounding boundary the rounded level is the same, and elsewhere
-/// (about one channel in a billion) the exact pair is made.
-pub fn degrade(image: &mut image::RgbImage, noise_sigma: f64, brightness: f64, rng: &mut impl Rng) {
-    if noise_sigma == 0.0 && brightness == 1.0 {
-        return;
-    }
-    let buf: &mut [u8] = image;
-    let level = |v: u8, n: f64| f64::from(v) * brightness + noise_sigma * n;
-    if noise_sigma == 0.0 {
-        for v in buf.iter_mut() {
-            *v = grey(level(*v, 0.0));
-        }
-        return;
-    }
-    let mut blocks = buf.chunks_exact_mut(2 * box_muller::BLOCK);
-    for block in &mut blocks {
-        let (mut u1, mut u2) = ([0.0; box_muller::BLOCK], [0.0; box_muller::BLOCK]);
-        for i in 0..box_muller::BLOCK {
-            (u1[i], u2[i]) = uniforms(rng);
-        }
-        let near = box_muller::approx_block(&u1, &u2);
-        if !settled_block(block, &near, noise_sigma, brightness) {
-            for (i, pair) in block.chunks_exact_mut(2).enumerate() {
-                let near = (near[0][i], near[1][i], near[2][i]);
-                [pair[0], pair[1]] =
-                    noisy_pair([pair[0], pair[1]], (u1[i], u2[i]), near, noise_sigma, brightness);
-            }
-        }
-    }
-    let mut pairs = blocks.into_remainder().chunks_exact_mut(2);
-    for pair in &mut pairs {
-        let (u1, u2) = uniforms(rng);
-        let near = box_muller::approx(u1, u2);
-        [pair[0], pair[1]] = noisy_pair([pair[0], pair[1]], (u1, u2), near, noise_sigma, brightness);
-    }
-    if let [last] = pairs.into_remainder() {
-        *last = grey(level(*last, standard_normal(rng)));
-    }
-}
-
-/// [`degrade`] as it was made before its fast path, libm's normal pair
-/// for every two channels: the levels it must match bit for bit (its
-/// tests), and the reference its speed is measured against
-/// (`benches/noise.rs`).
-pub fn degrade_with_libm(image: &mut image::RgbImage, noise_sigma: f64, brightness: f64, rng: &mut impl Rng) {
-    if noise_sigma == 0.0 && brightness == 1.0 {
-        return;
-    }
-    let level = |v: u8, n: f64| f64::from(v) * brightness + noise_sigma * n;
-    let buf: &mut [u8] = image;
-    let mut chunks = buf.chunks_exact_mut(2);
-    for pair in &mut chunks {
-        let (a, b) = normal_pair(rng);
-        (pair[0], pair[1]) = (grey(level(pair[0], a)), grey(level(pair[1], b)));
-    }
-    if let [last] = chunks.into_remainder() {
-        *last = grey(level(*last, standard_normal(rng)));
-    }
-}
-
-/// A block's levels from the approximate pairs `near` ([`box_muller::
-/// approx_block`]), if every one is sure to be the exact pair's (else the
-/// block is left as it was): all at once, without branches.
-fn settled_block(
-    block: &mut [u8],
-    near: &[[f64; box_muller::BLOCK]; 3],
-    noise_sigma: f64,
-    brightness: f64,
-) -> bool {
-    let level = |v: u8, n: f64| f64::from(v) * brightness + noise_sigma * n;
-    let mut levels = [0u8; 2 * box_muller::BLOCK];
-    let mut sure = true;
-    for i in 0..box_muller::BLOCK {
-        let spread = noise_sigma * near[2][i];
-        for j in 0..2 {
-            let (k, ok) = settled(level(block[2 * i + j], near[j][i]), spread);
-            levels[2 * i + j] = k;
-            sure &= ok;
-        }
-    }
-    if sure {
-        block.copy_from_slice(&levels);
-    }
-    sure
-}
-
-/// Two channels' levels with the noise of [`box_muller::exact`]`(u1, u2)`,
-/// from its approximation `near` ([`box_muller::approx`]) where that is
-/// sure to round the same.
-fn noisy_pair(
-    v: [u8; 2],
-    (u1, u2): (f64, f64),
-    near: (f64, f64, f64),
-    noise_sigma: f64,
-    brightness: f64,
-) -> [u8; 2] {
-    let level = |v: u8, n: f64| f64::from(v) * brightness + noise_sigma * n;
-    let (a, b, r) = near;
-    let spread = noise_sigma * r;
-    let ((x, x_sure), (y, y_sure)) = (settled(level(v[0], a), spread), settled(level(v[1], b), spread));
-    if x_sure && y_sure {
-        return [x, y];
-    }
-    let (a, b) = box_muller::exact(u1, u2);
-    [grey(level(v[0], a)), grey(level(v[1], b))]
-}
-
-/// The grey level of `x` (from an approximate normal number of radius
-/// `spread / σ`), and whether the exact number's level is sure to be the
-/// same: `x` is farther from a rounding boundary than the approximation's
-/// bound (σ r [`box_muller::RELATIVE_BOUND`]) and the roundings of the
-/// products and sums between (under 1e-15 of the magnitudes; 1e-12
-/// claimed). A level below 0.5 is 0, above 254.5 is 255. Branch-free.
-fn settled(x: f64, spread: f64) -> (u8, bool) {
-    // The nearest integer, by adding and taking away 1.5 · 2⁵² (a tie may
-    // go either way: the test below refuses it).
-    const ROUND: f64 = 6_755_399_441_055_744.0;
-    let margin = spread * box_muller::RELATIVE_BOUND + 1e-12 * (1.0 + x.abs() + spread);
-    let k = ((x + ROUND) - ROUND).clamp(0.0, 255.0);
-    // Exact: x and k are within a factor of two, or k is 0 (or far).
-    let d = x - k;
-    let below = (k == 0.0) | (d > margin - 0.5);
-    let above = (k == 255.0) | (d < 0.5 - margin);
-    (k as i32 as u8, below & above)
-}
-
-/// `x` rounded (half away from zero) and clamped to a grey level.
-fn grey(x: f64) -> u8 {
-    x.round().clamp(0.0, 255.0) as u8
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -383,110 +245,5 @@ mod tests {
         assert_eq!(latency_ticks(0.0, 0.001), 0);
         assert_eq!(latency_ticks(-0.01, 0.001), 0);
         assert_eq!(latency_ticks(f64::NAN, 0.001), 0);
-    }
-
-    #[test]
-    fn degraded_levels_are_libm_s_bit_for_bit() {
-        let (w, h) = (321, 241); // an odd number of channels: the remainder too
-        let mut rng = episode_rng(3, ENCODER_STREAM);
-        let image =
-            image::RgbImage::from_fn(w, h, |_, _| image::Rgb([0, 0, 0].map(|_: u8| rng.random::<u8>())));
-        // Brightness 1.5 puts every odd level on a rounding boundary, and a
-        // tiny sigma keeps it there: the exact path decides those.
-        for (sigma, brightness) in [
-            (1.7, 1.12),
-            (0.5, 0.8),
-            (3.0, 1.0),
-            (25.0, 1.3),
-            (1e-13, 1.5),
-            (1e-9, 1.5),
-        ] {
-            for seed in 0..3 {
-                let (mut fast, mut exact) = (image.clone(), image.clone());
-                degrade(&mut fast, sigma, brightness, &mut episode_rng(seed, IMAGE_STREAM));
-                degrade_with_libm(
-                    &mut exact,
-                    sigma,
-                    brightness,
-                    &mut episode_rng(seed, IMAGE_STREAM),
-                );
-                assert!(
-                    fast == exact,
-                    "sigma {sigma}, brightness {brightness}, seed {seed}"
-                );
-            }
-        }
-        let sure = |x: f64| Some(settled(x, 2.0)).filter(|s| s.1).map(|s| s.0);
-        for boundary in [
-            1.5 + 1e-13,
-            0.5 - 1e-13,
-            254.5 + 1e-13,
-            0.49999999999999994,
-            2.5,
-            f64::NAN,
-        ] {
-            assert!(!settled(boundary, 1e-13).1, "{boundary}: the exact path");
-        }
-        assert_eq!(
-            (sure(1.2), sure(-7.0), sure(0.4), sure(254.6), sure(1e9)),
-            (Some(1), Some(0), Some(0), Some(255), Some(255))
-        );
-    }
-
-    /// Where the approximate and the exact number round to different
-    /// levels (sigma set to put the exact one on 0.5), the level is the
-    /// exact one's.
-    #[test]
-    fn on_a_rounding_boundary_the_exact_number_decides() {
-        let mut rng = episode_rng(5, IMAGE_STREAM);
-        let mut checked = 0;
-        while checked < 200 {
-            let (u1, u2) = uniforms(&mut rng);
-            let (a, _) = box_muller::exact(u1, u2);
-            let (c, _, _) = box_muller::approx(u1, u2);
-            let sigma = 0.5 / a;
-            if a == c || sigma.is_nan() || sigma <= 0.0 || sigma * a != 0.5 || (sigma * c).round() == 1.0 {
-                continue;
-            }
-            // The approximation alone would give 0 here.
-            let near = box_muller::approx(u1, u2);
-            assert_eq!(
-                noisy_pair([0, 0], (u1, u2), near, sigma, 1.0)[0],
-                1,
-                "u1 {u1}, u2 {u2}"
-            );
-            checked += 1;
-        }
-    }
-
-    #[test]
-    fn a_degraded_flat_image_has_the_drawn_brightness_and_noise() {
-        let flat = image::RgbImage::from_pixel(200, 150, image::Rgb([100, 120, 140]));
-        let run = |seed| {
-            let mut img = flat.clone();
-            degrade(&mut img, 2.5, 1.1, &mut episode_rng(seed, IMAGE_STREAM));
-            img
-        };
-        let img = run(5);
-        assert_eq!(img, run(5), "same seed, same image");
-        assert_ne!(img, run(6));
-        for (c, v0) in [100.0, 120.0, 140.0].into_iter().enumerate() {
-            let v: Vec<f64> = img.pixels().map(|p| f64::from(p[c])).collect();
-            let (m, s) = mean_std(&v);
-            assert!((m - 1.1 * v0).abs() < 0.05, "channel {c}: mean {m}");
-            // Rounding to whole grey levels adds 1/12 to the variance.
-            let expected = (2.5f64.powi(2) + 1.0 / 12.0).sqrt();
-            assert!((s - expected).abs() < 0.05, "channel {c}: std {s} vs {expected}");
-        }
-        // Clamped at both ends.
-        let mut bright = image::RgbImage::from_pixel(10, 10, image::Rgb([250, 3, 128]));
-        degrade(&mut bright, 20.0, 1.2, &mut episode_rng(1, IMAGE_STREAM));
-        assert!(bright.pixels().any(|p| p[0] == 255) && bright.pixels().any(|p| p[1] == 0));
-        let mut same = flat.clone();
-        degrade(&mut same, 0.0, 1.0, &mut episode_rng(1, IMAGE_STREAM));
-        assert_eq!(same, flat, "the identity leaves the image alone");
-        let mut dim = flat.clone();
-        degrade(&mut dim, 0.0, 0.5, &mut episode_rng(1, IMAGE_STREAM));
-        assert_eq!(dim.get_pixel(3, 3), &image::Rgb([50, 60, 70]));
     }
 }
