@@ -1,7 +1,7 @@
 //! What the camera makes of a rendered image: the room's brightness and
 //! the sensor's noise, rounded to grey levels. The noise's normal numbers
 //! are Box–Muller's from the episode's image stream
-//! ([`sensor_noise::IMAGE_STREAM`]); most levels are rounded from
+//! ([`crate::world::sensor_noise::IMAGE_STREAM`]); most levels are rounded from
 //! [`box_muller::approx`]'s pairs, and libm's exact pair is made only
 //! where a level could round the other way, so the levels are libm's bit
 //! for bit ([`degrade_with_libm`], the reference) at less than half its
