@@ -307,6 +307,42 @@ fn a_realistic_episode_reports_its_world_and_reproduces_bit_for_bit() {
     assert!(serde_json::to_value(&nominal).unwrap().get("world").is_none());
 }
 
+/// A sweep plays its episodes one after another on one world: an episode
+/// there must be the same seed's episode on a fresh world, bit for bit,
+/// whatever ran before it. (Before the model was put back to its stock
+/// values ahead of the state's reset, this pair, consecutive in a
+/// two-shard sweep of ping-pong episodes, came out 1e-15 m apart: the
+/// reset's first solve started from the last episode's draw.)
+#[test]
+fn a_realistic_episode_after_another_on_the_same_world_is_the_fresh_one_bit_for_bit() {
+    let world = || {
+        World::load(BallKind::Pingpong, WorldSpec::parse("realistic").unwrap())
+            .unwrap()
+            .with_camera()
+            .unwrap()
+    };
+    let (before, seed, target) = ((17_146_877_070_824_583_018, 4), 15_959_633_193_653_531_241, 0);
+    let fresh = play::episode(&mut world(), Planner::Model, seed, target).unwrap();
+    let mut reused = world();
+    play::episode(&mut reused, Planner::Model, before.0, before.1).unwrap();
+    let again = play::episode(&mut reused, Planner::Model, seed, target).unwrap();
+    assert_eq!(
+        fresh.miss_m.to_bits(),
+        again.miss_m.to_bits(),
+        "{} vs {}",
+        fresh.miss_m,
+        again.miss_m
+    );
+    assert_eq!(
+        fresh.release.vel.map(f64::to_bits),
+        again.release.vel.map(f64::to_bits)
+    );
+    assert_eq!(fresh.trajectory.len(), again.trajectory.len());
+    for (x, y) in fresh.trajectory.iter().zip(&again.trajectory) {
+        assert_eq!(x.pos.map(f64::to_bits), y.pos.map(f64::to_bits));
+    }
+}
+
 /// The stock world's draw with its restitutions replaced.
 fn with_restitution(scene: &Scene, table: f64, cup: f64) -> WorldDraw {
     WorldDraw {

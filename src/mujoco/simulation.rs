@@ -601,6 +601,16 @@ impl Simulation {
         self.model.set_equality(eq, false, None);
         Ok(())
     }
+
+    /// Switches a weld off and points it back at `body` with `data` (its
+    /// `eq_data` as compiled, [`Model::equality_data`]): a reset model
+    /// keeps nothing of the last weld it made.
+    pub fn weld_restore(&mut self, eq: EqualityId, body: BodyId, data: &[f64]) -> Result<()> {
+        let eq = self.model.check_id(eq)?;
+        self.model.set_equality_body2(eq, body)?;
+        self.model.set_equality(eq, false, Some(data));
+        Ok(())
+    }
 }
 
 /// Mutable access to a simulation's model limited to the value setters that

@@ -293,7 +293,7 @@ impl Scene {
     /// Resets the world to the model's reference state, including the model
     /// fields an episode changes (the grasp weld off, every ball free).
     pub fn reset(&mut self) -> Result<()> {
-        self.sim.weld_release(self.ids.grasp)?;
+        self.nominal.restore_weld(&mut self.sim, self.ids.grasp)?;
         self.gripper.reset();
         self.looseness = Default::default();
         for ball in self.ids.balls {

@@ -94,9 +94,14 @@ pub const HOME_POSE: [f64; 6] = crate::plant::READY_POSE;
 
 /// World set-up for an episode: reset, arm at home, balls placed for `seed`.
 pub fn set_up(scene: &mut Scene, seed: u64, cfg: &PlacementConfig) -> Result<[Vector3<f64>; NUM_BALLS]> {
+    // The model as compiled before the state is reset, so that a world an
+    // episode has run on starts the next as a fresh one does: the reset's
+    // first solve would otherwise start from the last draw's.
+    if scene.drawn.take().is_some() {
+        uncertainty::restore(scene)?;
+    }
     scene.reset()?;
     // The world's parameters for this seed (world side; the brain is not told).
-    let before = scene.drawn.take();
     scene.drawn = match &scene.world {
         WorldSpec::Nominal => None,
         WorldSpec::Drawn(config) => Some(config.draw(seed, scene.ball_kind, scene.ids.cups.len())),
@@ -109,10 +114,8 @@ pub fn set_up(scene: &mut Scene, seed: u64, cfg: &PlacementConfig) -> Result<[Ve
             )
         }
     };
-    match (scene.drawn.clone(), before) {
-        (Some(draw), _) => uncertainty::apply(scene, &draw)?,
-        (None, Some(_)) => uncertainty::restore(scene)?,
-        (None, None) => {}
+    if let Some(draw) = scene.drawn.clone() {
+        uncertainty::apply(scene, &draw)?;
     }
     scene.set_arm_pose(&HOME_POSE);
     place_rack(scene, seed)?;

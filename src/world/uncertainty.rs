@@ -474,6 +474,9 @@ pub struct Nominal {
     cup_surfaces: Vec<(GeomId, [f64; 2])>,
     /// The overhead camera and its mount (position, quaternion).
     camera: (CameraId, [f64; 3], [f64; 4]),
+    /// The grasp weld's second body and `eq_data` as compiled, which
+    /// every grasp overwrites ([`Nominal::restore_weld`]).
+    grasp: (BodyId, Vec<f64>),
 }
 
 impl Nominal {
@@ -529,7 +532,25 @@ impl Nominal {
                 let (pos, quat) = m.camera_mount(ids.overhead);
                 (ids.overhead, pos, quat)
             },
+            grasp: {
+                let body = ids.balls[0].body;
+                let (_, b2) = m.equality_objects(ids.grasp);
+                let body = m.bodies().find(|b| b.index() == b2).unwrap_or(body);
+                (body, m.equality_data(ids.grasp).to_vec())
+            },
         }
+    }
+
+    /// The grasp weld switched off and as compiled: its body and relative
+    /// pose from the last grasp would otherwise outlive the episode (a
+    /// sweep's next episode on the same world came out 1e-15 apart from
+    /// the same episode on a fresh one).
+    pub fn restore_weld(
+        &self,
+        sim: &mut crate::mujoco::Simulation,
+        eq: crate::mujoco::EqualityId,
+    ) -> Result<()> {
+        sim.weld_restore(eq, self.grasp.0, &self.grasp.1)
     }
 }
 
