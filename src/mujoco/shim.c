@@ -162,9 +162,9 @@ int bp_set_const(mjModel* m, mjData* d) {
 }
 
 int bp_reset_data(const mjModel* m, mjData* d) {
-  // Every array zeroed first, as in a fresh mjData: mj_resetData sets only
-  // the state, and what a previous run left elsewhere (the solver's last
-  // iterates) would seed the next one's first solve.
+  // Every array zeroed first: mj_resetData sets only the state, and what a
+  // previous run left elsewhere (the solver's last iterates) would seed
+  // the next one's first solve.
   GUARDED(mj_resetDataDebug(m, d, 0));
   return failed;
 }

@@ -380,10 +380,13 @@ impl Simulation {
         self.check_warnings()
     }
 
-    /// Resets the state to the model's reference configuration (`mj_resetData`)
-    /// and recomputes kinematics. Also clears an earlier MuJoCo error.
+    /// Resets the state to the model's reference configuration and
+    /// recomputes kinematics: every array of `mjData` zeroed first
+    /// (`mj_resetDataDebug`), so that nothing a run left (the solver's
+    /// last iterates) seeds the next. Also clears an
+    /// earlier MuJoCo error.
     pub fn reset(&mut self) -> Result<()> {
-        // SAFETY: as in `step`; mj_resetData also resets MuJoCo's stack pointer.
+        // SAFETY: as in `step`; the reset also resets MuJoCo's stack pointer.
         let code = unsafe { sys::bp_reset_data(self.model.as_ptr(), self.data.as_ptr()) };
         check("mj_resetData", code)?;
         self.poisoned = false;

@@ -291,7 +291,8 @@ impl Scene {
     }
 
     /// Resets the world to the model's reference state, including the model
-    /// fields an episode changes (the grasp weld off, every ball free).
+    /// fields an episode changes (the grasp weld off and as compiled, every
+    /// ball free).
     pub fn reset(&mut self) -> Result<()> {
         self.nominal.restore_weld(&mut self.sim, self.ids.grasp)?;
         self.gripper.reset();

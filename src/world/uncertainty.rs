@@ -533,18 +533,19 @@ impl Nominal {
                 (ids.overhead, pos, quat)
             },
             grasp: {
-                let body = ids.balls[0].body;
-                let (_, b2) = m.equality_objects(ids.grasp);
-                let body = m.bodies().find(|b| b.index() == b2).unwrap_or(body);
+                let (_, body2) = m.equality_objects(ids.grasp);
+                let body = m
+                    .bodies()
+                    .find(|b| b.index() == body2)
+                    .unwrap_or(ids.balls[0].body);
                 (body, m.equality_data(ids.grasp).to_vec())
             },
         }
     }
 
-    /// The grasp weld switched off and as compiled: its body and relative
-    /// pose from the last grasp would otherwise outlive the episode (a
-    /// sweep's next episode on the same world came out 1e-15 apart from
-    /// the same episode on a fresh one).
+    /// The grasp weld switched off and as compiled: the body and relative
+    /// pose of the last grasp would otherwise stay in the model, and a used
+    /// world's model differ from a fresh one's.
     pub fn restore_weld(
         &self,
         sim: &mut crate::mujoco::Simulation,
