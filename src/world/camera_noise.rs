@@ -20,6 +20,15 @@ struct Exposure {
 }
 
 impl Exposure {
+    /// The camera's exposure, or `None` where it leaves an image as it is
+    /// (`brightness = 1`, `noise_sigma = 0`).
+    fn acting(noise_sigma: f64, brightness: f64) -> Option<Exposure> {
+        (noise_sigma != 0.0 || brightness != 1.0).then_some(Exposure {
+            noise_sigma,
+            brightness,
+        })
+    }
+
     /// The level (before rounding) of a channel rendered `v` with the
     /// normal number `n`.
     fn level(self, v: u8, n: f64) -> f64 {
@@ -38,13 +47,9 @@ impl Exposure {
 /// `brightness = 1` and `noise_sigma = 0` leave the image as it is (and
 /// draw nothing from `rng`).
 pub fn degrade(image: &mut image::RgbImage, noise_sigma: f64, brightness: f64, rng: &mut impl Rng) {
-    let e = Exposure {
-        noise_sigma,
-        brightness,
-    };
-    if noise_sigma == 0.0 && brightness == 1.0 {
+    let Some(e) = Exposure::acting(noise_sigma, brightness) else {
         return;
-    }
+    };
     let buf: &mut [u8] = image;
     if noise_sigma == 0.0 {
         buf.iter_mut().for_each(|v| *v = e.grey(*v, 0.0));
@@ -69,13 +74,9 @@ pub fn degrade(image: &mut image::RgbImage, noise_sigma: f64, brightness: f64, r
 /// tests), and the reference its speed is measured against
 /// (`benches/noise.rs`).
 pub fn degrade_with_libm(image: &mut image::RgbImage, noise_sigma: f64, brightness: f64, rng: &mut impl Rng) {
-    let e = Exposure {
-        noise_sigma,
-        brightness,
-    };
-    if noise_sigma == 0.0 && brightness == 1.0 {
+    let Some(e) = Exposure::acting(noise_sigma, brightness) else {
         return;
-    }
+    };
     let buf: &mut [u8] = image;
     let mut chunks = buf.chunks_exact_mut(2);
     for pair in &mut chunks {
@@ -162,17 +163,9 @@ fn settled(x: f64, spread: f64) -> (u8, bool) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::world::sensor_noise::tests::mean_std;
     use crate::world::sensor_noise::{ENCODER_STREAM, IMAGE_STREAM, episode_rng};
     use rand::RngExt;
-
-    fn mean_std(v: &[f64]) -> (f64, f64) {
-        let n = v.len() as f64;
-        let m = v.iter().sum::<f64>() / n;
-        (
-            m,
-            (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt(),
-        )
-    }
 
     #[test]
     fn degraded_levels_are_libm_s_bit_for_bit() {

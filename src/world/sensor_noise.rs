@@ -151,10 +151,11 @@ impl<T: Clone> CommandDelay<T> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn mean_std(v: &[f64]) -> (f64, f64) {
+    /// The mean and the sample standard deviation of `v`.
+    pub(crate) fn mean_std(v: &[f64]) -> (f64, f64) {
         let n = v.len() as f64;
         let m = v.iter().sum::<f64>() / n;
         (
