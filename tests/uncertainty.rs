@@ -279,21 +279,11 @@ fn a_draw_changes_the_world_model_and_a_nominal_episode_puts_it_back() {
 
 #[test]
 fn a_realistic_episode_reports_its_world_and_reproduces_bit_for_bit() {
-    let run = || {
-        let spec = WorldSpec::parse("realistic").unwrap();
-        let mut world = World::load(BallKind::Pingpong, spec)
-            .unwrap()
-            .with_camera()
-            .unwrap();
-        play::episode(&mut world, Planner::Model, 5, 2).unwrap()
-    };
+    let run = || play::episode(&mut realistic_pingpong_world(), Planner::Model, 5, 2).unwrap();
     let (a, b) = (run(), run());
     assert_eq!(a.world, Some(realistic().draw(5, BallKind::Pingpong, 6)));
     assert_eq!(a.world, b.world);
-    assert_eq!(a.trajectory.len(), b.trajectory.len());
-    for (x, y) in a.trajectory.iter().zip(&b.trajectory) {
-        assert_eq!(x.pos.map(f64::to_bits), y.pos.map(f64::to_bits));
-    }
+    assert_same_flight(&a, &b);
     let json: serde_json::Value = serde_json::to_value(&a).unwrap();
     assert!(json["world"]["ball_mass_kg"].as_f64().is_some(), "{json}");
     let nominal = {
@@ -315,15 +305,9 @@ fn a_realistic_episode_reports_its_world_and_reproduces_bit_for_bit() {
 /// reset's first solve started from the last episode's draw.)
 #[test]
 fn a_realistic_episode_after_another_on_the_same_world_is_the_fresh_one_bit_for_bit() {
-    let world = || {
-        World::load(BallKind::Pingpong, WorldSpec::parse("realistic").unwrap())
-            .unwrap()
-            .with_camera()
-            .unwrap()
-    };
     let (before, seed, target) = ((17_146_877_070_824_583_018, 4), 15_959_633_193_653_531_241, 0);
-    let fresh = play::episode(&mut world(), Planner::Model, seed, target).unwrap();
-    let mut reused = world();
+    let fresh = play::episode(&mut realistic_pingpong_world(), Planner::Model, seed, target).unwrap();
+    let mut reused = realistic_pingpong_world();
     play::episode(&mut reused, Planner::Model, before.0, before.1).unwrap();
     let again = play::episode(&mut reused, Planner::Model, seed, target).unwrap();
     assert_eq!(
@@ -337,8 +321,21 @@ fn a_realistic_episode_after_another_on_the_same_world_is_the_fresh_one_bit_for_
         fresh.release.vel.map(f64::to_bits),
         again.release.vel.map(f64::to_bits)
     );
-    assert_eq!(fresh.trajectory.len(), again.trajectory.len());
-    for (x, y) in fresh.trajectory.iter().zip(&again.trajectory) {
+    assert_same_flight(&fresh, &again);
+}
+
+/// A ping-pong world of realistic draws, with its camera.
+fn realistic_pingpong_world() -> World {
+    World::load(BallKind::Pingpong, WorldSpec::parse("realistic").unwrap())
+        .unwrap()
+        .with_camera()
+        .unwrap()
+}
+
+/// The two episodes' balls flew the same path, bit for bit.
+fn assert_same_flight(a: &play::PlayReport, b: &play::PlayReport) {
+    assert_eq!(a.trajectory.len(), b.trajectory.len());
+    for (x, y) in a.trajectory.iter().zip(&b.trajectory) {
         assert_eq!(x.pos.map(f64::to_bits), y.pos.map(f64::to_bits));
     }
 }

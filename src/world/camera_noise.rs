@@ -110,12 +110,10 @@ fn settled_block(block: &mut [u8], near: &[[f64; BLOCK]; 3], e: Exposure) -> boo
     let mut levels = [0u8; 2 * BLOCK];
     let mut sure = true;
     for i in 0..BLOCK {
-        let spread = e.noise_sigma * near[2][i];
-        for j in 0..2 {
-            let (k, ok) = settled(e.level(block[2 * i + j], near[j][i]), spread);
-            levels[2 * i + j] = k;
-            sure &= ok;
-        }
+        let v = [block[2 * i], block[2 * i + 1]];
+        let (k, ok) = settled_pair(v, (near[0][i], near[1][i], near[2][i]), e);
+        levels[2 * i..2 * i + 2].copy_from_slice(&k);
+        sure &= ok;
     }
     if sure {
         block.copy_from_slice(&levels);
@@ -127,18 +125,26 @@ fn settled_block(block: &mut [u8], near: &[[f64; BLOCK]; 3], e: Exposure) -> boo
 /// from its approximation `near` ([`box_muller::approx`]) where that is
 /// sure to round the same.
 fn noisy_pair(pair: &mut [u8], (u1, u2): (f64, f64), near: (f64, f64, f64), e: Exposure) {
-    let (a, b, r) = near;
-    let spread = e.noise_sigma * r;
-    let ((x, x_sure), (y, y_sure)) = (
-        settled(e.level(pair[0], a), spread),
-        settled(e.level(pair[1], b), spread),
-    );
-    (pair[0], pair[1]) = if x_sure && y_sure {
-        (x, y)
+    let (k, sure) = settled_pair([pair[0], pair[1]], near, e);
+    (pair[0], pair[1]) = if sure {
+        (k[0], k[1])
     } else {
         let (a, b) = box_muller::exact(u1, u2);
         (e.grey(pair[0], a), e.grey(pair[1], b))
     };
+}
+
+/// Two channels rendered `v` with the approximate pair `near` (its two
+/// numbers and their radius): their levels, and whether both are sure to
+/// be the exact pair's ([`settled`]).
+#[inline(always)]
+fn settled_pair(v: [u8; 2], (a, b, r): (f64, f64, f64), e: Exposure) -> ([u8; 2], bool) {
+    let spread = e.noise_sigma * r;
+    let ((x, x_sure), (y, y_sure)) = (
+        settled(e.level(v[0], a), spread),
+        settled(e.level(v[1], b), spread),
+    );
+    ([x, y], x_sure & y_sure)
 }
 
 /// The grey level of `x` (from an approximate normal number of radius
