@@ -5,10 +5,10 @@
   <include file="contacts_pingpong.xml"/>
   <worldbody>
     <include file="table.xml"/>
-    <include file="cups.xml"/>
     <include file="robot.xml"/>
     <include file="balls_pingpong.xml"/>
     <include file="cameras.xml"/>
+    <include file="cups.xml"/>
   </worldbody>
   <include file="actuators.xml"/>
   <!-- Body pairs whose collision masks never let them touch, excluded so

@@ -205,3 +205,31 @@ fn types_are_send_and_sync() {
     assert_send_sync::<Simulation>();
     assert_send_sync::<Scene>();
 }
+
+#[test]
+fn the_world_s_fixed_tail_is_its_rack_and_the_brain_s_model_has_none() {
+    for ball in [BallKind::Seed, BallKind::Pingpong] {
+        let scene = Scene::load(ball).unwrap();
+        let m = scene.sim.model();
+        let tail = m.fixed_tail().expect("the rack is last in the world's tree");
+        assert_eq!(tail.first_body, m.body("cup0").unwrap().index());
+        assert_eq!(tail.first_geom, m.geom("cup0_bottom").unwrap().index());
+        // Every body from there on is a cup.
+        let cups: Vec<usize> = (0..scene.ids.cups.len())
+            .map(|k| m.body(&format!("cup{k}")).unwrap().index())
+            .collect();
+        assert_eq!(cups, (tail.first_body..m.nbody()).collect::<Vec<_>>());
+        let rack = scene.sim.fixed_tail_bounds().expect("placed at load");
+        for cup in &scene.ids.cups {
+            let rim = scene.sim.site_pose(cup.rim).translation.vector;
+            assert_eq!(rack.distance_to(&rim), 0.0, "rim {rim:?} outside {rack:?}");
+        }
+    }
+    let brain =
+        beerpong::brain::knowledge::load_model(BallKind::Seed, beerpong::layout::Table::Seed).unwrap();
+    assert_eq!(
+        brain.sim.model().fixed_tail(),
+        None,
+        "the brain's model ends with a ball"
+    );
+}

@@ -409,3 +409,78 @@ fn a_step_short_of_contacts_or_constraint_rows_is_an_error() {
         }
     }
 }
+
+/// Steps `scene` and a copy of it that never leaves the rack out side by
+/// side under a hold, `steps` times, their states equal bit for bit after
+/// each; returns how many of the steps left the rack out.
+fn step_beside_the_whole_scene(scene: &mut Scene, steps: usize) -> usize {
+    use beerpong::plant::stepping::RackStepping;
+    let mut whole = scene.try_clone().unwrap();
+    whole.rack_stepping = RackStepping::Always;
+    let hold = beerpong::io::Command::hold(scene.joints().fingers);
+    let bits = |s: &Scene| -> Vec<u64> {
+        s.sim
+            .qpos()
+            .iter()
+            .chain(s.sim.qvel())
+            .map(|v| v.to_bits())
+            .collect()
+    };
+    let mut left_out = 0;
+    for k in 0..steps {
+        left_out += usize::from(scene.rack_left_out());
+        assert!(!whole.rack_left_out());
+        scene.step_under(&hold).unwrap();
+        whole.step_under(&hold).unwrap();
+        assert!(bits(scene) == bits(&whole), "the states part at step {k}");
+    }
+    left_out
+}
+
+/// A step leaves the rack out while every ball is clear of it
+/// (`plant::stepping::RackStepping`), and steps as the whole scene does,
+/// bit for bit; near the rack it steps the whole scene, so a ball dropped
+/// into a cup stays there (left out, the cups would not be there to catch
+/// it).
+#[test]
+fn the_rack_is_left_out_only_while_the_balls_are_clear_of_it_and_changes_no_bit() {
+    for kind in [BallKind::Seed, BallKind::Pingpong] {
+        let mut scene = Scene::load(kind).unwrap();
+        let rim = scene.sim.site_pose(scene.ids.cups[1].rim).translation.vector;
+        scene
+            .place_ball(0, rim + Vector3::new(0.005, -0.004, 0.3))
+            .unwrap();
+        scene.set_ball_velocity(0, Vector3::new(0.0, 0.0, -0.2));
+        scene.sim.forward().unwrap();
+        assert!(scene.rack_left_out(), "{kind:?}: the ball starts clear");
+        let left_out = step_beside_the_whole_scene(&mut scene, 2500);
+        let p = scene.true_ball_position(0);
+        assert_eq!(cup_containing(&scene, &p), Some(1), "{kind:?}: ball at {p:?}");
+        assert!(!scene.rack_left_out(), "{kind:?}: the ball lies in the rack");
+        // The fall's first 0.2 s or so, until the ball nears the rack.
+        assert!(
+            (100..400).contains(&left_out),
+            "{kind:?}: {left_out} steps left the rack out"
+        );
+    }
+}
+
+/// A cup moved (a change of the model's values) is stepped where it now
+/// stands: the rack's bounds are placed again by the next whole step, so a
+/// ball dropped into it outside the rack's old bounds lands in it.
+#[test]
+fn a_cup_moved_out_of_the_rack_catches_a_ball_dropped_into_it() {
+    let mut scene = Scene::load(BallKind::Seed).unwrap();
+    let spot = [1.1, 0.0];
+    beerpong::world::uncertainty::place_cup(&mut scene, 0, spot).unwrap();
+    assert!(scene.sim.fixed_tail_bounds().is_none(), "not yet placed again");
+    let height = scene.layout.table.cup().height;
+    let rim = Vector3::new(spot[0], spot[1], height);
+    scene
+        .place_ball(0, rim + Vector3::new(0.005, -0.004, 0.3))
+        .unwrap();
+    let left_out = step_beside_the_whole_scene(&mut scene, 2500);
+    let p = scene.true_ball_position(0);
+    assert_eq!(cup_containing(&scene, &p), Some(0), "ball at {p:?}");
+    assert!(left_out > 100, "{left_out} steps left the rack out");
+}

@@ -18,6 +18,7 @@
 //! thread-local, installed per call by the shim), every mutation goes through
 //! `&mut self`, and `&self` methods only read. Run one `Simulation` per thread.
 
+mod aabb;
 mod gl;
 mod ids;
 mod model;
@@ -37,9 +38,10 @@ pub mod sys {
     include!(concat!(env!("OUT_DIR"), "/mujoco_sys.rs"));
 }
 
+pub use aabb::Aabb;
 pub use gl::{GlBackend, GlContext};
 pub use ids::{ActuatorId, BodyId, CameraId, ElementId, EqualityId, GeomId, JointId, SiteId};
-pub use model::{Cone, EqualityKind, Integrator, JointKind, Model, Options};
+pub use model::{Cone, EqualityKind, FixedTail, Integrator, JointKind, Model, Options};
 pub use render::{DepthImage, Renderer, View, Window};
 pub use simulation::{ModelValues, Simulation, Warning, step_seconds_on_this_thread};
 pub use vfs::Vfs;

@@ -255,6 +255,8 @@ arrays! {
     cam_quat: f64 [ncam x 4],
     body_parentid: i32 [nbody x 1],
     body_rootid: i32 [nbody x 1],
+    body_weldid: i32 [nbody x 1],
+    body_geomnum: i32 [nbody x 1],
     body_dofnum: i32 [nbody x 1],
     body_mass: f64 [nbody x 1],
     body_subtreemass: f64 [nbody x 1],
@@ -271,6 +273,7 @@ arrays! {
     geom_conaffinity: i32 [ngeom x 1],
     geom_bodyid: i32 [ngeom x 1],
     geom_size: f64 [ngeom x 3],
+    geom_rbound: f64 [ngeom x 1],
     geom_fluid: f64 [ngeom x sys::mjNFLUID as usize],
     geom_solref: f64 [ngeom x sys::mjNREF as usize],
     cam_fovy: f64 [ncam x 1],
@@ -319,6 +322,15 @@ fn row<T>(table: &[T], i: usize, width: usize) -> &[T] {
 
 fn pair(table: &[f64], i: usize) -> (f64, f64) {
     (table[2 * i], table[2 * i + 1])
+}
+
+/// Where a model's fixed tail ([`Model::fixed_tail`]) begins.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FixedTail {
+    /// Its first body; the bodies from here to the last are the tail's.
+    pub first_body: usize,
+    /// Its first geom; the geoms from here to the last are the tail's.
+    pub first_geom: usize,
 }
 
 impl Model {
@@ -847,6 +859,34 @@ impl Model {
         let adr = a.numeric_adr()[id] as usize;
         let size = a.numeric_size()[id] as usize;
         Ok(&a.numeric_data()[adr..adr + size])
+    }
+
+    /// The fixed tail: the bodies at the end of the tree that are welded
+    /// to the world (no joint between them and it) and own geoms, which a
+    /// step may leave out while nothing can touch them
+    /// ([`super::Simulation::step_without_fixed_tail`]). `None` if the last
+    /// body moves or the tail has no geom.
+    pub fn fixed_tail(&self) -> Option<FixedTail> {
+        let a = self.arrays();
+        let (weld, geoms) = (a.body_weldid(), a.body_geomnum());
+        let first_body = (1..self.nbody()).rev().take_while(|&b| weld[b] == 0).last()?;
+        let tail_geoms: usize = geoms[first_body..].iter().map(|&n| n as usize).sum();
+        (tail_geoms > 0).then(|| FixedTail {
+            first_body,
+            // Geoms are numbered body by body, so the tail's are the last.
+            first_geom: self.ngeom() - tail_geoms,
+        })
+    }
+
+    /// Whether a body is welded to the world (it and its ancestors have no
+    /// joint): MuJoCo never collides two such bodies' geoms.
+    pub fn body_is_fixed(&self, b: BodyId) -> bool {
+        self.arrays().body_weldid()[b.index()] == 0
+    }
+
+    /// A geom's bounding-sphere radius (m; 0 for a plane).
+    pub fn geom_bounding_radius(&self, g: GeomId) -> f64 {
+        self.arrays().geom_rbound()[g.index()]
     }
 
     /// Whether two models have the same sizes (every size field of

@@ -151,6 +151,25 @@ int bp_step(const mjModel* m, mjData* d) {
   return failed;
 }
 
+int bp_step_leaving_out(const mjModel* m, mjData* d, int nbody, int ngeom) {
+  // A shallow copy of the model (its arrays are shared, not copied) that
+  // ends at body `nbody` and geom `ngeom`: MuJoCo's loops over bodies and
+  // geoms stop there, and the arrays sized for the whole model stay valid.
+  // The caller leaves out only bodies welded to the world at the end of the
+  // tree, which own no degree of freedom: what the step computes for them
+  // (their frames, bounds and collisions) it would compute the same.
+  mjModel view = *m;
+  if (nbody < 1 || nbody > m->nbody || ngeom < 0 || ngeom > m->ngeom) {
+    snprintf(tls_error, MSG_LEN, "bp_step_leaving_out: %d bodies of %d, %d geoms of %d", nbody,
+             m->nbody, ngeom, m->ngeom);
+    return 1;
+  }
+  view.nbody = nbody;
+  view.ngeom = ngeom;
+  GUARDED(mj_step(&view, d));
+  return failed;
+}
+
 int bp_forward(const mjModel* m, mjData* d) {
   GUARDED(mj_forward(m, d));
   return failed;

@@ -1,7 +1,8 @@
 //! A model together with its simulation state (`mjData*`).
 
-use super::ids::{BodyId, CameraId, EqualityId, GeomId, JointId, SiteId};
-use super::model::{EqualityKind, Integrator, Model, Options};
+use super::aabb::Aabb;
+use super::ids::{BodyId, CameraId, ElementId, EqualityId, GeomId, JointId, SiteId};
+use super::model::{EqualityKind, FixedTail, Integrator, Model, Options};
 use super::{check, raw_slice, raw_slice_mut, sys};
 use crate::error::{Error, Result};
 use nalgebra::{Isometry3, Matrix3, Matrix3xX, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3};
@@ -197,6 +198,12 @@ pub struct Simulation {
     seen_warnings: [i32; Warning::ALL.len()],
     /// Set when a MuJoCo error abandoned a call half-way.
     poisoned: bool,
+    /// The model's fixed tail, if it has one ([`Model::fixed_tail`]).
+    tail: Option<FixedTail>,
+    /// The bounds of the tail's geoms as the data holds them, `None` until
+    /// a whole step or `mj_forward` has placed them since the model or the
+    /// data last changed other than by stepping.
+    tail_bounds: Option<Aabb>,
 }
 
 // SAFETY: the `mjData` is owned exclusively by this value and has no thread
@@ -216,11 +223,14 @@ impl Simulation {
             call: "mj_makeData",
             message: "returned NULL".into(),
         })?;
+        let tail = model.fixed_tail();
         let mut sim = Simulation {
             model,
             data,
             seen_warnings: [0; Warning::ALL.len()],
             poisoned: false,
+            tail,
+            tail_bounds: None,
         };
         sim.forward()?;
         Ok(sim)
@@ -252,6 +262,7 @@ impl Simulation {
         // identical sizes (checked above); `self.data` is exclusively ours.
         let code = unsafe { sys::bp_copy_data(self.data.as_ptr(), self.model.as_ptr(), other.data.as_ptr()) };
         self.poisoned = code != 0;
+        self.tail_bounds = None;
         check("mj_copyData", code)?;
         self.seen_warnings = other.seen_warnings;
         Ok(())
@@ -290,6 +301,8 @@ impl Simulation {
     /// per-episode parameters: masses, radii, offsets, gains); a change of
     /// mass or inertia needs [`Self::set_constants`] afterwards.
     pub fn model_values(&mut self) -> ModelValues<'_> {
+        // A value may move or resize a geom of the tail.
+        self.tail_bounds = None;
         ModelValues(&mut self.model)
     }
 
@@ -362,7 +375,57 @@ impl Simulation {
         STEP_NANOS.with(|n| n.set(n.get() + start.elapsed().as_nanos() as u64));
         self.poisoned = code != 0;
         check("mj_step", code)?;
+        self.place_tail_bounds();
         self.check_warnings()
+    }
+
+    /// [`Self::step`] leaving out the fixed tail ([`Model::fixed_tail`]):
+    /// for the caller to use only while nothing can touch the tail's geoms
+    /// within the step ([`Self::fixed_tail_bounds`]). The tail owns no
+    /// degree of freedom, so all else is the whole step's bit for bit; the
+    /// tail's frames stay where the last whole step or `mj_forward` put
+    /// them, which is where they are. A whole step is taken instead if
+    /// those are not known ([`Self::fixed_tail_bounds`] is `None`).
+    pub fn step_without_fixed_tail(&mut self) -> Result<()> {
+        let (Some(tail), Some(_)) = (self.tail, self.tail_bounds) else {
+            return self.step();
+        };
+        self.ensure_valid()?;
+        let start = std::time::Instant::now();
+        // SAFETY: model and data are valid and belong together; exclusive
+        // access; the counts are the model's own, cut at its fixed tail.
+        let code = unsafe {
+            sys::bp_step_leaving_out(
+                self.model.as_ptr(),
+                self.data.as_ptr(),
+                tail.first_body as i32,
+                tail.first_geom as i32,
+            )
+        };
+        STEP_NANOS.with(|n| n.set(n.get() + start.elapsed().as_nanos() as u64));
+        self.poisoned = code != 0;
+        check("mj_step", code)?;
+        self.check_warnings()
+    }
+
+    /// Where the fixed tail's geoms are: the box around their bounding
+    /// spheres, as the last whole step or `mj_forward` placed them. `None`
+    /// without a tail, or after a change to the model's values or the data
+    /// that no whole step has followed yet.
+    pub fn fixed_tail_bounds(&self) -> Option<Aabb> {
+        self.tail_bounds
+    }
+
+    fn place_tail_bounds(&mut self) {
+        let Some(tail) = self.tail.filter(|_| self.tail_bounds.is_none()) else {
+            return;
+        };
+        let a = self.arrays();
+        let spheres = (tail.first_geom..self.model.ngeom()).map(|g| {
+            let radius = self.model.geom_bounding_radius(GeomId::from_index(g));
+            (vec3(a.geom_xpos(), g), radius)
+        });
+        self.tail_bounds = Aabb::around_spheres(spheres);
     }
 
     /// Steps `n` times, stopping at the first error.
@@ -377,6 +440,7 @@ impl Simulation {
         let code = unsafe { sys::bp_forward(self.model.as_ptr(), self.data.as_ptr()) };
         self.poisoned = code != 0;
         check("mj_forward", code)?;
+        self.place_tail_bounds();
         self.check_warnings()
     }
 
@@ -390,6 +454,7 @@ impl Simulation {
         let code = unsafe { sys::bp_reset_data(self.model.as_ptr(), self.data.as_ptr()) };
         check("mj_resetData", code)?;
         self.poisoned = false;
+        self.tail_bounds = None;
         self.seen_warnings = [0; Warning::ALL.len()];
         self.forward()
     }

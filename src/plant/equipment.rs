@@ -384,7 +384,9 @@ fn ball_name(ball: BallKind) -> &'static str {
 /// The root file: the includes of a scene.
 pub fn root_xml(ball: BallKind, layout: Layout, side: Side) -> String {
     let b = ball_name(ball);
-    // The world's scene includes the rack's cups (and excludes their pairs).
+    // The world's scene includes the rack's cups (and excludes their pairs),
+    // last: fixed bodies at the end of the tree are what a step may leave
+    // out while no ball is near them (`Simulation::step_without_fixed_tail`).
     let (head, model, rack, cups) = match side {
         Side::World => (
             format!(
@@ -416,10 +418,10 @@ pub fn root_xml(ball: BallKind, layout: Layout, side: Side) -> String {
          <include file=\"common.xml\"/>\n  \
          <include file=\"contacts_{b}.xml\"/>\n  \
          <worldbody>\n    \
-         <include file=\"{}\"/>\n{rack}    \
+         <include file=\"{}\"/>\n    \
          <include file=\"robot.xml\"/>\n    \
          <include file=\"balls_{b}.xml\"/>\n    \
-         <include file=\"{}\"/>\n  \
+         <include file=\"{}\"/>\n{rack}  \
          </worldbody>\n  \
          <include file=\"actuators.xml\"/>\n\
          {excludes}  \

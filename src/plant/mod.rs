@@ -178,6 +178,11 @@ pub struct Scene {
     pub layout: crate::layout::Layout,
     /// How each step chooses its integrator.
     pub stepping: stepping::Stepping,
+    /// Whether a step may leave the rack out.
+    pub rack_stepping: stepping::RackStepping,
+    /// Whether the model's fixed tail is a rack that only balls can touch
+    /// ([`stepping::only_balls_reach`]), so that a step may leave it out.
+    rack_is_tail: bool,
     /// The model's own integrator, which a loose ball flies under.
     accurate_integrator: crate::mujoco::Integrator,
     /// Which balls are loose.
@@ -204,6 +209,24 @@ fn massless_fixed_trees(model: &mut crate::mujoco::Model) -> Result<()> {
         model.set_body_inertial(body, 0.0, [0.0; 3])?;
     }
     Ok(())
+}
+
+/// Whether `model`'s fixed tail holds geoms that only the balls can touch
+/// (the rack's cups, last in the world's tree: `equipment::root_xml`).
+fn rack_is_tail(model: &Model, ids: &SceneIds) -> bool {
+    let Some(tail) = model.fixed_tail() else {
+        return false;
+    };
+    use crate::mujoco::ElementId;
+    let geoms = |range: std::ops::Range<usize>| range.map(GeomId::from_index);
+    let tail_masks: Vec<_> = geoms(tail.first_geom..model.ngeom())
+        .map(|g| model.geom_collision(g))
+        .collect();
+    let moving: Vec<_> = geoms(0..tail.first_geom)
+        .filter(|&g| !model.body_is_fixed(model.geom_body(g)))
+        .map(|g| (model.geom_collision(g), ids.balls.iter().any(|b| b.geom == g)))
+        .collect();
+    stepping::only_balls_reach(&tail_masks, &moving)
 }
 
 /// Collision masks of a free ball and of a held one (see `mjcf/common.xml`).
@@ -236,6 +259,7 @@ impl Scene {
         let ids = SceneIds::lookup(sim.model())?;
         let nominal = crate::world::uncertainty::Nominal::of(sim.model(), &ids);
         let accurate_integrator = sim.model().integrator();
+        let rack_is_tail = rack_is_tail(sim.model(), &ids);
         Ok(Scene {
             sim,
             ids,
@@ -246,6 +270,8 @@ impl Scene {
             nominal,
             layout: Default::default(),
             stepping: Default::default(),
+            rack_stepping: Default::default(),
+            rack_is_tail,
             accurate_integrator,
             looseness: Default::default(),
         })
@@ -274,6 +300,8 @@ impl Scene {
             nominal,
             layout,
             stepping,
+            rack_stepping,
+            rack_is_tail,
             accurate_integrator,
             looseness,
         } = other;
@@ -285,6 +313,8 @@ impl Scene {
         self.nominal = nominal.clone();
         self.layout = *layout;
         self.stepping = *stepping;
+        self.rack_stepping = *rack_stepping;
+        self.rack_is_tail = *rack_is_tail;
         self.accurate_integrator = *accurate_integrator;
         self.looseness = *looseness;
         Ok(())
@@ -448,6 +478,22 @@ impl Scene {
         nalgebra::Vector3::from_column_slice(&self.ball_qvel(i)[3..])
     }
 
+    /// Whether the next step leaves the rack out: it is the model's fixed
+    /// tail, its place is known, and every ball is clear of it.
+    pub fn rack_left_out(&self) -> bool {
+        let rack = match self.rack_stepping {
+            stepping::RackStepping::LeftOutWhileClear if self.rack_is_tail => self.sim.fixed_tail_bounds(),
+            _ => None,
+        };
+        let Some(rack) = rack else { return false };
+        let (m, dt) = (self.sim.model(), self.sim.model().timestep());
+        self.ids.balls.iter().enumerate().all(|(i, ball)| {
+            let centre = self.sim.body_position(ball.body);
+            let radius = m.geom_bounding_radius(ball.geom);
+            stepping::clear_of(&rack, &centre, radius, self.ball_velocity(i).norm(), dt)
+        })
+    }
+
     /// Whether any ball is loose ([`stepping::Looseness`]).
     pub fn any_ball_loose(&self) -> bool {
         self.any_loose_with(self.held_ball())
@@ -584,7 +630,11 @@ impl Scene {
         let in_play = held.is_some() || self.any_loose_with(held);
         let integrator = stepping::integrator(self.stepping, self.accurate_integrator, in_play);
         self.sim.set_integrator(integrator);
-        self.sim.step()?;
+        if self.rack_left_out() {
+            self.sim.step_without_fixed_tail()?;
+        } else {
+            self.sim.step()?;
+        }
         for i in 0..NUM_BALLS {
             let speed = self.ball_speed(i);
             self.looseness[i].update(held == Some(i), speed);

@@ -24,8 +24,52 @@
 //! threshold there would switch integrators on a whim of the contact (a
 //! world-only change of the air would then change the grasp's tick).
 
-use crate::mujoco::Integrator;
+use crate::mujoco::{Aabb, Integrator};
 use nalgebra::Vector3;
+
+/// Whether a step may leave the rack out.
+///
+/// The cups are fixed bodies at the end of the world's tree (its fixed
+/// tail), and only a ball can touch them (every other moving geom's
+/// collision mask rules them out, [`only_balls_reach`]). While every ball is
+/// clear of them ([`clear_of`]), a step leaves them out
+/// ([`crate::mujoco::Simulation::step_without_fixed_tail`]): MuJoCo then
+/// neither places their geoms again nor bounds and sorts them for the
+/// collision test, a third of a step's work (132 of the six-cup scene's 159
+/// geoms). The step is the whole one's bit for bit (`tests/physics.rs`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RackStepping {
+    /// Left out while every ball is clear of it.
+    #[default]
+    LeftOutWhileClear,
+    /// In every step (the reference the other is measured against).
+    Always,
+}
+
+/// How far (m) beyond a ball's bounding sphere and twice its travel in a
+/// step the box around the rack's geoms must lie for the step to leave the
+/// rack out: a contact needs the geoms within their margin (0 here), and a
+/// ball at 10 m/s crosses the guard in 5 steps, each of which looks again.
+pub const RACK_GUARD: f64 = 0.05;
+
+/// Whether a ball at `centre` (bounding radius `radius`, moving at `speed`)
+/// cannot reach anything in `rack` within a step of `dt`.
+pub fn clear_of(rack: &Aabb, centre: &Vector3<f64>, radius: f64, speed: f64, dt: f64) -> bool {
+    rack.distance_to(centre) > radius + RACK_GUARD + 2.0 * speed * dt
+}
+
+/// Whether the masks let only the balls' geoms touch `tail`'s: no other geom
+/// of a moving body may (fixed bodies never collide with each other).
+/// `moving` lists each moving geom's masks (contype, conaffinity) and
+/// whether it is a ball's; a ball's masks change as it is held, never what
+/// it may touch.
+pub fn only_balls_reach(tail: &[(i32, i32)], moving: &[((i32, i32), bool)]) -> bool {
+    let touch = |(ta, aa): (i32, i32), (tb, ab): (i32, i32)| ta & ab != 0 || tb & aa != 0;
+    moving
+        .iter()
+        .filter(|(_, ball)| !ball)
+        .all(|&(g, _)| tail.iter().all(|&t| !touch(g, t)))
+}
 
 /// How a [`super::Scene`] chooses its integrator each step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -146,6 +190,34 @@ mod tests {
         let held = after(resting, true, &[0.0; 3]);
         assert!(!held.is_loose(true));
         assert!(held.is_loose(false));
+    }
+
+    #[test]
+    fn a_ball_is_clear_of_the_rack_only_beyond_the_guard_and_its_travel() {
+        let rack = Aabb {
+            mins: Vector3::new(1.0, -0.3, 0.0),
+            maxs: Vector3::new(1.6, 0.3, 0.2),
+        };
+        let at = |x: f64| Vector3::new(x, 0.0, 0.1);
+        let (r, dt) = (0.02, 0.001);
+        assert!(clear_of(&rack, &at(0.9), r, 0.0, dt));
+        assert!(!clear_of(&rack, &at(1.0 - r - RACK_GUARD + 1e-6), r, 0.0, dt));
+        // 10 m/s: 2 cm more.
+        assert!(!clear_of(&rack, &at(0.915), r, 10.0, dt));
+        assert!(!clear_of(&rack, &at(1.3), r, 0.0, dt));
+    }
+
+    #[test]
+    fn only_balls_reach_a_rack_that_no_other_moving_geom_s_masks_admit() {
+        let cups = [(1, 0), (1, 0)];
+        let (robot, free_ball, held_ball) = ((2, 0), (1, 3), (1, 1));
+        assert!(only_balls_reach(
+            &cups,
+            &[(robot, false), (free_ball, true), (held_ball, true)]
+        ));
+        // A moving obstacle that collides with the table's kind.
+        assert!(!only_balls_reach(&cups, &[(robot, false), ((1, 1), false)]));
+        assert!(!only_balls_reach(&[(2, 2)], &[(robot, false)]));
     }
 
     #[test]
