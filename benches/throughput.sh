@@ -11,6 +11,9 @@
 #    sweep runs alone while the other worker idles, half an episode's time
 #    on average, which a short sweep feels and a long one does not (print
 #    both: the first 2 x EPISODES of each are timed too);
+#  - the wall time an episode on one core: the same `sweep --jobs 1` of
+#    2 x EPISODES pinned to one core (`taskset`), so that Mesa's
+#    rasterising threads share it too;
 #  - the robot's pick-to-release cycle (simulated s) against TossingBot's
 #    7.2 s a cycle.
 # Usage: benches/throughput.sh [EPISODES]   (default 10)
@@ -46,7 +49,8 @@ for size in $((2 * n)) $((4 * n)); do
     echo "$size $jobs $start $end" >> "$tmp/sweeps"
   done
 done
-python3 - "$tmp/sweeps" "$(nproc)" "$tmp/sweep_$((4 * n))_1.jsonl" <<'PY'
+taskset -c 0 "$bin" sweep --episodes $((2 * n)) --jobs 1 --world realistic --out "$tmp/one_core.jsonl" > /dev/null
+python3 - "$tmp/sweeps" "$(nproc)" "$tmp/sweep_$((4 * n))_1.jsonl" "$tmp/one_core.jsonl" <<'PY'
 import json, statistics, sys
 lines = [json.loads(l) for l in open(sys.argv[3])]
 lines = [l for l in lines if l.get("world_step_s")]
@@ -54,6 +58,9 @@ over = [l["wall_time_s"] / l["world_step_s"] for l in lines]
 wall = [l["wall_time_s"] for l in lines]
 print(f"sweep --jobs 1, {len(lines)} realistic episodes in one process: wall {statistics.median(wall):.2f} s an episode "
       f"(median), brain overhead median {statistics.median(over):.2f}x (range {min(over):.2f}-{max(over):.2f}); goal <= 1.3x")
+one = [l["wall_time_s"] for l in map(json.loads, open(sys.argv[4])) if l.get("world_step_s")]
+print(f"sweep --jobs 1 on one core (taskset -c 0), {len(one)} episodes: wall {statistics.median(one):.2f} s an episode "
+      f"(median; goal <= 0.6 s)")
 rows = [l.split() for l in open(sys.argv[1])]
 t = {(int(n), int(j)): float(e) - float(s) for n, j, s, e in rows}
 for n in sorted({n for n, _ in t}):
