@@ -7,7 +7,7 @@
 #    shaders, the colour tables). The same ratio per episode of the
 #    `sweep --jobs 1` below, one process, is the episode's own;
 #  - `sweep --jobs 2` against `--jobs 1` on the same episodes (the ideal is
-#    the number of free cores), 4 x EPISODES of them: the last episode of a
+#    the number of free cores), 4 x EPISODES of them, in two rounds: the last episode of a
 #    sweep runs alone while the other worker idles, half an episode's time
 #    on average, which a short sweep feels and a long one does not (print
 #    both: the first 2 x EPISODES of each are timed too);
@@ -41,12 +41,17 @@ print(f"brain overhead (episode wall / its world's stepping): median {statistics
 print(f"pick-to-release cycle: median {statistics.median(cycle):.2f} s simulated; "
       f"TossingBot 7.2 s: {7.2 / statistics.median(cycle):.2f}x its rate")
 PY
-for size in $((2 * n)) $((4 * n)); do
-  for jobs in 1 2; do
-    start=$(date +%s.%N)
-    "$bin" sweep --episodes "$size" --jobs "$jobs" --world realistic --out "$tmp/sweep_${size}_$jobs.jsonl" > /dev/null
-    end=$(date +%s.%N)
-    echo "$size $jobs $start $end" >> "$tmp/sweeps"
+# Two rounds, each sweep size with --jobs 1 then --jobs 2: this shared
+# machine's speed drifts by tens of percent over minutes, so each ratio is
+# taken within a round and the rounds are printed side by side.
+for round in 1 2; do
+  for size in $((2 * n)) $((4 * n)); do
+    for jobs in 1 2; do
+      start=$(date +%s.%N)
+      "$bin" sweep --episodes "$size" --jobs "$jobs" --world realistic --out "$tmp/sweep_${size}_$jobs.jsonl" > /dev/null
+      end=$(date +%s.%N)
+      echo "$round $size $jobs $start $end" >> "$tmp/sweeps"
+    done
   done
 done
 taskset -c 0 "$bin" sweep --episodes $((2 * n)) --jobs 1 --world realistic --out "$tmp/one_core.jsonl" > /dev/null
@@ -62,9 +67,10 @@ one = [l["wall_time_s"] for l in map(json.loads, open(sys.argv[4])) if l.get("wo
 print(f"sweep --jobs 1 on one core (taskset -c 0), {len(one)} episodes: wall {statistics.median(one):.2f} s an episode "
       f"(median; goal <= 0.6 s)")
 rows = [l.split() for l in open(sys.argv[1])]
-t = {(int(n), int(j)): float(e) - float(s) for n, j, s, e in rows}
-for n in sorted({n for n, _ in t}):
-    a, b = t[(n, 1)], t[(n, 2)]
-    print(f"sweep of {n} episodes: --jobs 1 {a:.1f} s, --jobs 2 {b:.1f} s: "
-          f"{a / b:.2f}x on {sys.argv[2]} cores (goal >= 1.9x; the other load on the machine counts)")
+t = {(int(r), int(n), int(j)): float(e) - float(s) for r, n, j, s, e in rows}
+for n in sorted({n for _, n, _ in t}):
+    rounds = sorted({r for r, m, _ in t if m == n})
+    each = ", ".join(f"{t[(r, n, 1)]:.1f} s against {t[(r, n, 2)]:.1f} s: {t[(r, n, 1)] / t[(r, n, 2)]:.2f}x" for r in rounds)
+    print(f"sweep of {n} episodes, --jobs 1 against --jobs 2 on {sys.argv[2]} cores, round by round: {each} "
+          f"(goal >= 1.9x; the other load on the machine counts)")
 PY

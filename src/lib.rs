@@ -3,7 +3,7 @@
 //! The stages, one folder each, data flowing one way
 //! (world → sensors → brain → actuators → world):
 //! - [`mujoco`]: the FFI layer (with [`speech`]'s decoder and
-//!   [`process`]'s allocator setting, the only places `unsafe` lives);
+//!   [`process`]'s C-runtime settings, the only places `unsafe` lives);
 //! - [`plant`]: a beer-pong model as MuJoCo runs it (named elements, the
 //!   hand's grip mechanics); the world's truth is one, the brain's own
 //!   nominal copy another;
