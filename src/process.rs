@@ -62,11 +62,15 @@ fn single_threaded() -> bool {
 #[cfg(test)]
 mod tests {
     #[test]
-    fn a_test_process_has_threads_so_the_environment_is_left_alone() {
-        // The test harness runs each test on a thread of its own.
-        assert!(!super::single_threaded());
-        let before = std::env::var_os("LP_NUM_THREADS");
-        assert!(!super::rasterise_on_the_rendering_thread());
-        assert_eq!(std::env::var_os("LP_NUM_THREADS"), before);
+    fn with_a_second_thread_running_the_environment_is_left_alone() {
+        let (done, wait) = std::sync::mpsc::channel::<()>();
+        std::thread::scope(|s| {
+            s.spawn(move || wait.recv());
+            assert!(!super::single_threaded());
+            let before = std::env::var_os("LP_NUM_THREADS");
+            assert!(!super::rasterise_on_the_rendering_thread());
+            assert_eq!(std::env::var_os("LP_NUM_THREADS"), before);
+            drop(done);
+        });
     }
 }

@@ -137,15 +137,22 @@ fn with_air_the_ball_falls_short_of_the_parabola() {
     }
 }
 
+/// A scene of `kind` with ball 0 placed 0.3 m over cup `k`'s rim, a few
+/// millimetres off its axis.
+fn ball_above_cup(kind: BallKind, k: usize) -> Scene {
+    let mut scene = Scene::load(kind).unwrap();
+    let rim = scene.sim.site_pose(scene.ids.cups[k].rim).translation.vector;
+    scene
+        .place_ball(0, rim + Vector3::new(0.005, -0.004, 0.3))
+        .unwrap();
+    scene
+}
+
 #[test]
 fn a_ball_dropped_above_a_cup_comes_to_rest_inside_it() {
     for kind in [BallKind::Seed, BallKind::Pingpong] {
         for k in 0..SEED_RACK_CUPS {
-            let mut scene = Scene::load(kind).unwrap();
-            let rim = scene.sim.site_pose(scene.ids.cups[k].rim).translation.vector;
-            scene
-                .place_ball(0, rim + Vector3::new(0.005, -0.004, 0.3))
-                .unwrap();
+            let mut scene = ball_above_cup(kind, k);
             scene.sim.step_n(2500).unwrap();
             scene.sim.forward().unwrap();
             let p = scene.true_ball_position(0);
@@ -445,11 +452,7 @@ fn step_beside_the_whole_scene(scene: &mut Scene, steps: usize) -> usize {
 #[test]
 fn the_rack_is_left_out_only_while_the_balls_are_clear_of_it_and_changes_no_bit() {
     for kind in [BallKind::Seed, BallKind::Pingpong] {
-        let mut scene = Scene::load(kind).unwrap();
-        let rim = scene.sim.site_pose(scene.ids.cups[1].rim).translation.vector;
-        scene
-            .place_ball(0, rim + Vector3::new(0.005, -0.004, 0.3))
-            .unwrap();
+        let mut scene = ball_above_cup(kind, 1);
         scene.set_ball_velocity(0, Vector3::new(0.0, 0.0, -0.2));
         scene.sim.forward().unwrap();
         assert!(scene.rack_left_out(), "{kind:?}: the ball starts clear");
