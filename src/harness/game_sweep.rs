@@ -84,15 +84,49 @@ pub fn read_game_lines(path: &Path) -> Result<Vec<GameLine>> {
 /// What a game line is, in errors.
 pub const GAME: &str = "a game";
 
-/// Hits of the throws with one index (1 = each game's first throw).
-#[derive(Debug, Clone, Serialize)]
-pub struct ThrowIndexRate {
-    pub throw: usize,
+/// Hits of some throws, with the 95 % Wilson interval of their rate.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HitRate {
     pub throws: usize,
     pub hits: usize,
     pub hit_rate: f64,
     pub wilson_lo: f64,
     pub wilson_hi: f64,
+}
+
+impl HitRate {
+    pub fn of(hits: usize, throws: usize) -> HitRate {
+        let (wilson_lo, wilson_hi) = wilson(hits, throws);
+        HitRate {
+            throws,
+            hits,
+            hit_rate: hits as f64 / throws.max(1) as f64,
+            wilson_lo,
+            wilson_hi,
+        }
+    }
+
+    /// "7/8 87.5 % (52.9–97.8)", padded as `{:>4}/{:<4} {:5.1}` if `padded`.
+    fn text(&self, padded: bool) -> String {
+        let (lo, hi) = (100.0 * self.wilson_lo, 100.0 * self.wilson_hi);
+        let pct = 100.0 * self.hit_rate;
+        if padded {
+            format!(
+                "{:>4}/{:<4} {pct:5.1} % ({lo:.1}–{hi:.1})",
+                self.hits, self.throws
+            )
+        } else {
+            format!("{}/{} {pct:.1} % ({lo:.1}–{hi:.1})", self.hits, self.throws)
+        }
+    }
+}
+
+/// Hits of the throws with one index (1 = each game's first throw).
+#[derive(Debug, Clone, Serialize)]
+pub struct ThrowIndexRate {
+    pub throw: usize,
+    #[serde(flatten)]
+    pub rate: HitRate,
 }
 
 /// The summary of a game sweep.
@@ -124,25 +158,17 @@ pub const FROM_THROW: usize = 4;
 #[derive(Debug, Clone, Serialize)]
 pub struct ThrowsFromRate {
     pub from_throw: usize,
-    pub throws: usize,
-    pub hits: usize,
-    pub hit_rate: f64,
-    pub wilson_lo: f64,
-    pub wilson_hi: f64,
+    #[serde(flatten)]
+    pub rate: HitRate,
 }
 
 impl ThrowsFromRate {
     fn of(by_index: &[ThrowIndexRate], from_throw: usize) -> ThrowsFromRate {
         let later = by_index.iter().filter(|r| r.throw >= from_throw);
-        let (throws, hits) = later.fold((0, 0), |(t, h), r| (t + r.throws, h + r.hits));
-        let (lo, hi) = wilson(hits, throws);
+        let (throws, hits) = later.fold((0, 0), |(t, h), r| (t + r.rate.throws, h + r.rate.hits));
         ThrowsFromRate {
             from_throw,
-            throws,
-            hits,
-            hit_rate: hits as f64 / throws.max(1) as f64,
-            wilson_lo: lo,
-            wilson_hi: hi,
+            rate: HitRate::of(hits, throws),
         }
     }
 }
@@ -172,14 +198,9 @@ impl GameSummary {
                     .filter_map(|r| r.throw_log.get(i).map(|t| t.landed_cup.is_some()))
                     .collect();
                 let hits = at.iter().filter(|h| **h).count();
-                let (lo, hi) = wilson(hits, at.len());
                 ThrowIndexRate {
                     throw: i + 1,
-                    throws: at.len(),
-                    hits,
-                    hit_rate: hits as f64 / at.len().max(1) as f64,
-                    wilson_lo: lo,
-                    wilson_hi: hi,
+                    rate: HitRate::of(hits, at.len()),
                 }
             })
             .collect();
@@ -217,24 +238,12 @@ impl GameSummary {
         );
         let r = &self.from_fourth;
         s.push_str(&format!(
-            "  from throw {}: {}/{} {:.1} % ({:.1}–{:.1})\n",
+            "  from throw {}: {}\n",
             r.from_throw,
-            r.hits,
-            r.throws,
-            100.0 * r.hit_rate,
-            100.0 * r.wilson_lo,
-            100.0 * r.wilson_hi
+            r.rate.text(false)
         ));
         for r in &self.by_throw_index {
-            s.push_str(&format!(
-                "  throw {:>2}: {:>4}/{:<4} {:5.1} % ({:.1}–{:.1})\n",
-                r.throw,
-                r.hits,
-                r.throws,
-                100.0 * r.hit_rate,
-                100.0 * r.wilson_lo,
-                100.0 * r.wilson_hi
-            ));
+            s.push_str(&format!("  throw {:>2}: {}\n", r.throw, r.rate.text(true)));
         }
         for e in &self.failures {
             s.push_str(&format!("  {e}\n"));
@@ -323,15 +332,21 @@ mod tests {
         assert_eq!(s.throws_to_clear_histogram[6], 1);
         assert_eq!(s.throws_to_clear_histogram[8], 1);
         assert_eq!((s.throws, s.hits), (17, 13));
-        let first = &s.by_throw_index[0];
+        let first = &s.by_throw_index[0].rate;
         assert_eq!((first.throws, first.hits), (3, 1));
-        assert_eq!(s.by_throw_index[7].throws, 1);
+        assert_eq!(s.by_throw_index[7].rate.throws, 1);
         // From the fourth throw: game 1's throws 4–8 (4 of 5 hit) and game
         // 0's throws 4–6 (3 of 3); game 2 has only three throws.
         let later = &s.from_fourth;
-        assert_eq!((later.from_throw, later.throws, later.hits), (4, 8, 7));
-        assert!(later.wilson_lo < 7.0 / 8.0 && 7.0 / 8.0 < later.wilson_hi);
+        assert_eq!((later.from_throw, later.rate.throws, later.rate.hits), (4, 8, 7));
+        assert!(later.rate.wilson_lo < 7.0 / 8.0 && 7.0 / 8.0 < later.rate.wilson_hi);
         assert!(s.to_text().contains("from throw 4: 7/8 87.5 %"));
+        assert!(s.to_text().contains("  throw  1:    1/3     33.3 %"));
+        // The JSON keeps each rate's fields beside its index.
+        let json = serde_json::to_value(&s).unwrap();
+        assert_eq!(json["from_fourth"]["from_throw"], 4);
+        assert_eq!(json["from_fourth"]["hits"], 7);
+        assert_eq!(json["by_throw_index"][0]["throws"], 3);
         // Written and read back as JSON lines; told apart from episodes.
         let text = serde_json::to_string(&lines[1]).unwrap();
         assert!(is_game_line(&text));

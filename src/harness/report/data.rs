@@ -259,7 +259,7 @@ impl Stats {
             by_throw: games.as_ref().map_or(Vec::new(), |s| {
                 s.by_throw_index
                     .iter()
-                    .map(|r| Rate::of(r.hits, r.throws))
+                    .map(|r| Rate::of(r.rate.hits, r.rate.throws))
                     .collect()
             }),
             episode_rate: episodes

@@ -87,7 +87,7 @@ fn summary_table(groups: &[&Group], stats: &[Stats]) -> String {
                         gs.failed.to_string(),
                         gs.cleared.to_string(),
                         format!("{}, {}", f(gs.throws_to_clear_median), f(gs.throws_to_clear_p90)),
-                        Rate::of(later.hits, later.throws).text(),
+                        Rate::of(later.rate.hits, later.rate.throws).text(),
                     )
                 });
         let _ = write!(
