@@ -219,35 +219,45 @@ pub struct SummarizeArgs {
 /// `summarize`: the merged lines' summary, with which indices of the sweep
 /// are missing or come twice (an error after the summary, counted once).
 pub fn summarize(a: SummarizeArgs) -> anyhow::Result<()> {
-    let first = std::fs::read_to_string(&a.files[0]).unwrap_or_default();
-    if first
-        .lines()
-        .find(|l| !l.trim().is_empty())
-        .is_some_and(game_sweep::is_game_line)
-    {
-        let mut lines = Vec::new();
-        for f in &a.files {
-            lines.extend(game_sweep::read_game_lines(f)?);
-        }
-        let coverage = coverage_by_sweep(
-            lines
-                .iter()
-                .map(|l| (base_of(l.seed, l.index), l.index, l.sweep_size)),
-        );
-        let lines = first_of_each(lines, |l| (l.seed, l.index));
-        return print_merged(&a, &GameSummary::of(&lines), |s| s.to_text(), coverage, "games");
+    if first_line(&a.files[0]).is_some_and(|l| game_sweep::is_game_line(&l)) {
+        let lines = read_merged(&a, game_sweep::read_game_lines, |l| {
+            (l.seed, l.index, l.sweep_size)
+        })?;
+        return print_merged(&a, &GameSummary::of(&lines.0), |s| s.to_text(), lines.1, "games");
     }
+    let lines = read_merged(&a, sweep::read_episode_lines, |l| (l.seed, l.index, l.sweep_size))?;
+    print_merged(&a, &Summary::of(&lines.0), |s| s.to_text(), lines.1, "episodes")
+}
+
+/// The first non-empty line of a file (`None` if it has none or cannot be
+/// read: reading it again then reports why).
+fn first_line(path: &std::path::Path) -> Option<String> {
+    use std::io::BufRead;
+    let file = std::io::BufReader::new(std::fs::File::open(path).ok()?);
+    file.lines().map_while(|l| l.ok()).find(|l| !l.trim().is_empty())
+}
+
+/// Every line of `a.files` (`read` each), the first of each (seed, index)
+/// kept, and each sweep's coverage among them; `id` gives a line's seed,
+/// index and sweep size.
+fn read_merged<L>(
+    a: &SummarizeArgs,
+    read: impl Fn(&std::path::Path) -> crate::Result<Vec<L>>,
+    id: impl Fn(&L) -> (u64, usize, Option<usize>),
+) -> anyhow::Result<(Vec<L>, Vec<Coverage>)> {
     let mut lines = Vec::new();
     for f in &a.files {
-        lines.extend(sweep::read_episode_lines(f)?);
+        lines.extend(read(f)?);
     }
-    let coverage = coverage_by_sweep(
-        lines
-            .iter()
-            .map(|l| (base_of(l.seed, l.index), l.index, l.sweep_size)),
-    );
-    let lines = first_of_each(lines, |l| (l.seed, l.index));
-    print_merged(&a, &Summary::of(&lines), |s| s.to_text(), coverage, "episodes")
+    let coverage = coverage_by_sweep(lines.iter().map(|l| {
+        let (seed, index, size) = id(l);
+        (base_of(seed, index), index, size)
+    }));
+    let lines = first_of_each(lines, |l| {
+        let (seed, index, _) = id(l);
+        (seed, index)
+    });
+    Ok((lines, coverage))
 }
 
 /// A summary of merged lines and the coverage of each sweep among them, as
