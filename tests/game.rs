@@ -356,9 +356,14 @@ fn a_ball_still_rolling_is_waited_for_and_every_throw_throws_a_ball() {
         r.throw_log.iter().all(|t| t.landing.is_some()),
         "a throw threw nothing"
     );
-    // The usual wait after the park, and a look again at least once.
-    let wait =
-        r.throw_log[1].since_last_release_s.as_ref().unwrap().parts[&beerpong::brain::timeline::Phase::Wait];
-    let usual = beerpong::brain::BALL_BOY_WAIT - 0.7;
-    assert!(wait >= usual + beerpong::brain::STILL_GAP, "waited {wait} s");
+    // The usual wait after the park (what is left of the ball boy's), and
+    // a look again at least once; to within a tick's rounding.
+    use beerpong::brain::timeline::Phase;
+    let parts = &r.throw_log[1].since_last_release_s.as_ref().unwrap().parts;
+    let (wait, park) = (parts[&Phase::Wait], parts[&Phase::Park]);
+    let usual = beerpong::brain::BALL_BOY_WAIT - park;
+    assert!(
+        wait >= usual + beerpong::brain::STILL_GAP - 1e-3,
+        "waited {wait} s after a park of {park} s"
+    );
 }
