@@ -1,6 +1,8 @@
 //! Throws: regression against recorded ball trajectories, physics checks
 //! from their release states, and episodes that must hit.
 
+mod common;
+
 use beerpong::brain::Player;
 use beerpong::brain::ballistics::BallState;
 use beerpong::brain::throw::{ModelPlanner, Planner};
@@ -204,13 +206,6 @@ fn a_brain_that_played_before_plays_an_episode_as_a_fresh_one_does() {
     let mut brain = fresh();
     run(&mut brain, first, 0);
     let after = run(&mut brain, second, 1);
-    assert_eq!(
-        alone.miss_m.to_bits(),
-        after.miss_m.to_bits(),
-        "{} against {}",
-        after.miss_m,
-        alone.miss_m
-    );
-    let path = |r: &play::PlayReport| r.trajectory.iter().map(|t| (t.t, t.pos)).collect::<Vec<_>>();
-    assert_eq!(path(&alone), path(&after));
+    common::assert_same_miss(&alone, &after);
+    common::assert_same_flight(&alone, &after);
 }

@@ -2,6 +2,8 @@
 //! the file's ranges, written into the world's model only, reported in the
 //! episode's JSON, and undone for a nominal episode.
 
+mod common;
+
 use beerpong::Error;
 use beerpong::brain::throw::Planner;
 use beerpong::harness::drop_test::{self, Surface, Target};
@@ -12,6 +14,7 @@ use beerpong::world::World;
 use beerpong::world::placement::{self, PlacementConfig};
 use beerpong::world::sensor_noise::EncoderNoise;
 use beerpong::world::uncertainty::{self, WorldConfig, WorldDraw, WorldSpec};
+use common::{assert_same_flight, assert_same_miss};
 use nalgebra::{UnitQuaternion, Vector3};
 
 fn realistic() -> WorldConfig {
@@ -310,13 +313,7 @@ fn a_realistic_episode_after_another_on_the_same_world_is_the_fresh_one_bit_for_
     let mut reused = realistic_pingpong_world();
     play::episode(&mut reused, Planner::Model, before.0, before.1).unwrap();
     let again = play::episode(&mut reused, Planner::Model, seed, target).unwrap();
-    assert_eq!(
-        fresh.miss_m.to_bits(),
-        again.miss_m.to_bits(),
-        "{} vs {}",
-        fresh.miss_m,
-        again.miss_m
-    );
+    assert_same_miss(&fresh, &again);
     assert_eq!(
         fresh.release.vel.map(f64::to_bits),
         again.release.vel.map(f64::to_bits)
@@ -330,14 +327,6 @@ fn realistic_pingpong_world() -> World {
         .unwrap()
         .with_camera()
         .unwrap()
-}
-
-/// The two episodes' balls flew the same path, bit for bit.
-fn assert_same_flight(a: &play::PlayReport, b: &play::PlayReport) {
-    assert_eq!(a.trajectory.len(), b.trajectory.len());
-    for (x, y) in a.trajectory.iter().zip(&b.trajectory) {
-        assert_eq!(x.pos.map(f64::to_bits), y.pos.map(f64::to_bits));
-    }
 }
 
 /// The stock world's draw with its restitutions replaced.

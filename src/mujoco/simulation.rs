@@ -368,15 +368,7 @@ impl Simulation {
     /// error or when MuJoCo reports the state diverged (NaN or huge values in
     /// qpos/qvel/qacc/ctrl); MuJoCo then has already reset the state.
     pub fn step(&mut self) -> Result<()> {
-        self.ensure_valid()?;
-        let start = std::time::Instant::now();
-        // SAFETY: model and data are valid and belong together; exclusive access.
-        let code = unsafe { sys::bp_step(self.model.as_ptr(), self.data.as_ptr()) };
-        STEP_NANOS.with(|n| n.set(n.get() + start.elapsed().as_nanos() as u64));
-        self.poisoned = code != 0;
-        check("mj_step", code)?;
-        self.place_tail_bounds();
-        self.check_warnings()
+        self.step_leaving_out(None)
     }
 
     /// [`Self::step`] leaving out the fixed tail ([`Model::fixed_tail`]):
@@ -387,24 +379,27 @@ impl Simulation {
     /// them, which is where they are. A whole step is taken instead if
     /// those are not known ([`Self::fixed_tail_bounds`] is `None`).
     pub fn step_without_fixed_tail(&mut self) -> Result<()> {
-        let (Some(tail), Some(_)) = (self.tail, self.tail_bounds) else {
-            return self.step();
-        };
+        self.step_leaving_out(self.tail.filter(|_| self.tail_bounds.is_some()))
+    }
+
+    /// One step, timed, leaving out `tail` if given; then the tail's bounds
+    /// placed if they are not known, and MuJoCo's warnings checked.
+    fn step_leaving_out(&mut self, tail: Option<FixedTail>) -> Result<()> {
         self.ensure_valid()?;
+        let (m, d) = (self.model.as_ptr(), self.data.as_ptr());
         let start = std::time::Instant::now();
         // SAFETY: model and data are valid and belong together; exclusive
-        // access; the counts are the model's own, cut at its fixed tail.
+        // access; a tail's counts are the model's own, cut at its fixed tail.
         let code = unsafe {
-            sys::bp_step_leaving_out(
-                self.model.as_ptr(),
-                self.data.as_ptr(),
-                tail.first_body as i32,
-                tail.first_geom as i32,
-            )
+            match tail {
+                None => sys::bp_step(m, d),
+                Some(t) => sys::bp_step_leaving_out(m, d, t.first_body as i32, t.first_geom as i32),
+            }
         };
         STEP_NANOS.with(|n| n.set(n.get() + start.elapsed().as_nanos() as u64));
         self.poisoned = code != 0;
         check("mj_step", code)?;
+        self.place_tail_bounds();
         self.check_warnings()
     }
 

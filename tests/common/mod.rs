@@ -3,7 +3,29 @@
 // Each test crate includes this module and uses only some of it.
 #![allow(dead_code)]
 
+use beerpong::harness::play::PlayReport;
 use std::path::{Path, PathBuf};
+
+/// Asserts that two episodes missed by the same distance, to the bit.
+pub fn assert_same_miss(a: &PlayReport, b: &PlayReport) {
+    assert_eq!(
+        a.miss_m.to_bits(),
+        b.miss_m.to_bits(),
+        "{} against {}",
+        a.miss_m,
+        b.miss_m
+    );
+}
+
+/// Asserts that two episodes' balls flew the same flight: every recorded
+/// time and position, to the bit.
+pub fn assert_same_flight(a: &PlayReport, b: &PlayReport) {
+    assert_eq!(a.trajectory.len(), b.trajectory.len());
+    for (x, y) in a.trajectory.iter().zip(&b.trajectory) {
+        assert_eq!(x.t.to_bits(), y.t.to_bits());
+        assert_eq!(x.pos.map(f64::to_bits), y.pos.map(f64::to_bits), "at t = {}", x.t);
+    }
+}
 
 /// The source tree's `mjcf/` (what the binary carries built in).
 pub fn source_mjcf() -> PathBuf {
