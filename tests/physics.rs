@@ -417,14 +417,32 @@ fn a_step_short_of_contacts_or_constraint_rows_is_an_error() {
     }
 }
 
-/// Steps `scene` and a copy of it that never leaves the rack out side by
-/// side under a hold, `steps` times, their states equal bit for bit after
-/// each; returns how many of the steps left the rack out.
-fn step_beside_the_whole_scene(scene: &mut Scene, steps: usize) -> usize {
+/// What one step of [`step_beside_the_whole_scene_under`] left out, and
+/// what the whole step found.
+#[derive(Debug, Clone, Copy)]
+struct LeftOut {
+    rack: bool,
+    collisions: bool,
+    /// The hand held a ball as the step began.
+    held: bool,
+    /// The whole step's collision test found a contact.
+    contact: bool,
+}
+
+/// Steps `scene` and a copy of it that never leaves the rack or the
+/// collision test out side by side, under `command(k)` at step `k`, `steps`
+/// times, their states equal bit for bit after each; returns what each step
+/// left out.
+fn step_beside_the_whole_scene_under(
+    scene: &mut Scene,
+    steps: usize,
+    command: &dyn Fn(usize) -> beerpong::io::Command,
+) -> Vec<LeftOut> {
+    use beerpong::plant::contacts::ContactStepping;
     use beerpong::plant::stepping::RackStepping;
     let mut whole = scene.try_clone().unwrap();
     whole.rack_stepping = RackStepping::Always;
-    let hold = beerpong::io::Command::hold(scene.joints().fingers);
+    whole.contact_stepping = ContactStepping::Always;
     let bits = |s: &Scene| -> Vec<u64> {
         s.sim
             .qpos()
@@ -433,15 +451,107 @@ fn step_beside_the_whole_scene(scene: &mut Scene, steps: usize) -> usize {
             .map(|v| v.to_bits())
             .collect()
     };
-    let mut left_out = 0;
+    let mut left_out = Vec::with_capacity(steps);
     for k in 0..steps {
-        left_out += usize::from(scene.rack_left_out());
-        assert!(!whole.rack_left_out());
-        scene.step_under(&hold).unwrap();
-        whole.step_under(&hold).unwrap();
+        let (rack, collisions) = (scene.rack_left_out(), scene.collisions_left_out());
+        let held = scene.held_ball().is_some();
+        assert!(!whole.rack_left_out() && !whole.collisions_left_out());
+        scene.step_under(&command(k)).unwrap();
+        whole.step_under(&command(k)).unwrap();
         assert!(bits(scene) == bits(&whole), "the states part at step {k}");
+        let contact = whole.sim.ncon() > 0;
+        assert!(!(collisions && contact), "step {k} left out a contact");
+        left_out.push(LeftOut {
+            rack,
+            collisions,
+            held,
+            contact,
+        });
     }
     left_out
+}
+
+/// [`step_beside_the_whole_scene_under`] under a hold; returns how many of
+/// the steps left the rack out.
+fn step_beside_the_whole_scene(scene: &mut Scene, steps: usize) -> usize {
+    let hold = beerpong::io::Command::hold(scene.joints().fingers);
+    let left_out = step_beside_the_whole_scene_under(scene, steps, &|_| hold);
+    left_out.iter().filter(|l| l.rack).count()
+}
+
+/// A step leaves the collision test out while every ball is apart from all
+/// it may touch (`plant::contacts`), and steps as the whole scene does, bit
+/// for bit: two balls dropped over the table, the arm turning, are stepped
+/// without it until the lower one nears the table top, and bounce on it.
+#[test]
+fn the_collision_test_is_left_out_only_while_the_balls_are_apart_and_changes_no_bit() {
+    for kind in [BallKind::Seed, BallKind::Pingpong] {
+        let mut scene = Scene::load(kind).unwrap();
+        scene.place_ball(0, Vector3::new(0.45, -0.2, 0.4)).unwrap();
+        scene.place_ball(1, Vector3::new(0.55, 0.25, 0.6)).unwrap();
+        assert!(scene.collisions_left_out(), "{kind:?}: both balls start apart");
+        let fingers = scene.joints().fingers;
+        // The shoulder turns for the first 0.3 s: the arm's speed counts.
+        let turn = |k: usize| {
+            let mut c = beerpong::io::Command::hold(fingers);
+            c.arm_velocity[0] = if k < 300 { 1.0 } else { 0.0 };
+            c
+        };
+        let left_out = step_beside_the_whole_scene_under(&mut scene, 1500, &turn);
+        // Bounced on the table top (a ping-pong ball still bouncing).
+        for i in 0..2 {
+            let z = scene.true_ball_position(i).z;
+            assert!((0.0..0.3).contains(&z), "{kind:?}: ball {i} at z = {z}");
+        }
+        // Apart until the lower ball is within 5 cm and its travel of the
+        // table (0.255 s of its 0.28 s fall).
+        let apart = left_out.iter().take_while(|l| l.collisions).count();
+        assert!((230..270).contains(&apart), "{kind:?}: {apart} steps apart");
+        assert!(left_out.iter().any(|l| l.contact), "{kind:?}: no contact");
+    }
+}
+
+/// A swing as the brain imagines one (its own model, the other ball far
+/// out of reach): the held ball touches nothing while held, so the steps
+/// leave the collision test out; after the hand lets go, near the fingers
+/// and at the table, they do not; bit for bit the whole steps throughout.
+#[test]
+fn an_imagined_swing_leaves_the_collision_test_out_while_nothing_can_touch_the_ball() {
+    use beerpong::plant::gripper::FINGERS_OPEN;
+    for kind in [BallKind::Seed, BallKind::Pingpong] {
+        let mut scene = beerpong::brain::knowledge::load_model(kind, beerpong::layout::Table::Seed).unwrap();
+        scene.set_arm_pose(&[0.0, -1.2, 0.6, -1.5, -std::f64::consts::FRAC_PI_2, 0.0]);
+        scene.sim.forward().unwrap();
+        let grip = scene.sim.site_pose(scene.ids.grip).translation.vector;
+        scene.place_ball(0, grip).unwrap();
+        scene.attach_ball(0).unwrap();
+        scene.place_ball(1, Vector3::new(0.0, 0.0, 100.0)).unwrap();
+        let closed = scene.joints().fingers;
+        // Shoulder and elbow forward for 0.2 s, the fingers opening at
+        // 0.15 s; then the arm brakes.
+        let swing = |k: usize| {
+            let mut c = beerpong::io::Command::hold(if k < 150 { closed } else { FINGERS_OPEN });
+            if k < 200 {
+                c.arm_velocity[1] = 2.0;
+                c.arm_velocity[2] = -2.0;
+            }
+            c
+        };
+        let left_out = step_beside_the_whole_scene_under(&mut scene, 1500, &swing);
+        assert_eq!(scene.held_ball(), None, "{kind:?}: the hand let go");
+        let (held, free): (Vec<LeftOut>, Vec<LeftOut>) = left_out.iter().partition(|l| l.held);
+        assert!(held.len() >= 150, "{kind:?}: held for {} steps", held.len());
+        assert!(
+            held.iter().all(|l| l.collisions),
+            "{kind:?}: the held ball could touch something"
+        );
+        let tested = free.iter().filter(|l| !l.collisions).count();
+        let skipped = free.len() - tested;
+        assert!(
+            tested > 20 && skipped > 20 && free.iter().any(|l| l.contact),
+            "{kind:?}: {tested} steps tested and {skipped} left out after the let-go"
+        );
+    }
 }
 
 /// A step leaves the rack out while every ball is clear of it

@@ -43,7 +43,7 @@ pub use gl::{GlBackend, GlContext};
 pub use ids::{ActuatorId, BodyId, CameraId, ElementId, EqualityId, GeomId, JointId, SiteId};
 pub use model::{Cone, EqualityKind, FixedTail, Integrator, JointKind, Model, Options};
 pub use render::{DepthImage, Renderer, View, Window};
-pub use simulation::{ModelValues, Simulation, Warning, step_seconds_on_this_thread};
+pub use simulation::{LeftOut, ModelValues, Simulation, Warning, step_seconds_on_this_thread};
 pub use vfs::Vfs;
 
 use crate::error::{Error, Result};

@@ -254,6 +254,7 @@ arrays! {
     cam_pos: f64 [ncam x 3],
     cam_quat: f64 [ncam x 4],
     body_parentid: i32 [nbody x 1],
+    body_pos: f64 [nbody x 3],
     body_rootid: i32 [nbody x 1],
     body_weldid: i32 [nbody x 1],
     body_geomnum: i32 [nbody x 1],
@@ -262,6 +263,7 @@ arrays! {
     body_subtreemass: f64 [nbody x 1],
     body_inertia: f64 [nbody x 3],
     jnt_type: i32 [njnt x 1],
+    jnt_pos: f64 [njnt x 3],
     jnt_qposadr: i32 [njnt x 1],
     jnt_dofadr: i32 [njnt x 1],
     jnt_bodyid: i32 [njnt x 1],
@@ -269,9 +271,11 @@ arrays! {
     jnt_range: f64 [njnt x 2],
     dof_armature: f64 [nv x 1],
     dof_damping: f64 [nv x 1],
+    geom_type: i32 [ngeom x 1],
     geom_contype: i32 [ngeom x 1],
     geom_conaffinity: i32 [ngeom x 1],
     geom_bodyid: i32 [ngeom x 1],
+    geom_margin: f64 [ngeom x 1],
     geom_size: f64 [ngeom x 3],
     geom_rbound: f64 [ngeom x 1],
     geom_fluid: f64 [ngeom x sys::mjNFLUID as usize],
@@ -887,6 +891,34 @@ impl Model {
     /// A geom's bounding-sphere radius (m; 0 for a plane).
     pub fn geom_bounding_radius(&self, g: GeomId) -> f64 {
         self.arrays().geom_rbound()[g.index()]
+    }
+
+    /// Whether a geom is a plane (an infinite half-space to the collision
+    /// test, whose bounding radius is 0).
+    pub fn geom_is_plane(&self, g: GeomId) -> bool {
+        self.arrays().geom_type()[g.index()] == sys::mjtGeom__mjGEOM_PLANE as i32
+    }
+
+    /// Whether a geom is a box (its size: the half-lengths).
+    pub fn geom_is_box(&self, g: GeomId) -> bool {
+        self.arrays().geom_type()[g.index()] == sys::mjtGeom__mjGEOM_BOX as i32
+    }
+
+    /// The distance (m) within which a geom's contacts are made.
+    pub fn geom_margin(&self, g: GeomId) -> f64 {
+        self.arrays().geom_margin()[g.index()]
+    }
+
+    /// A body's frame origin in its parent's frame.
+    pub fn body_offset(&self, b: BodyId) -> [f64; 3] {
+        let p = row(self.arrays().body_pos(), b.index(), 3);
+        [p[0], p[1], p[2]]
+    }
+
+    /// A joint's anchor in its body's frame.
+    pub fn joint_offset(&self, j: JointId) -> [f64; 3] {
+        let p = row(self.arrays().jnt_pos(), j.index(), 3);
+        [p[0], p[1], p[2]]
     }
 
     /// Whether two models have the same sizes (every size field of

@@ -151,13 +151,16 @@ int bp_step(const mjModel* m, mjData* d) {
   return failed;
 }
 
-int bp_step_leaving_out(const mjModel* m, mjData* d, int nbody, int ngeom) {
+int bp_step_leaving_out(const mjModel* m, mjData* d, int nbody, int ngeom, int collisions) {
   // A shallow copy of the model (its arrays are shared, not copied) that
   // ends at body `nbody` and geom `ngeom`: MuJoCo's loops over bodies and
   // geoms stop there, and the arrays sized for the whole model stay valid.
   // The caller leaves out only bodies welded to the world at the end of the
   // tree, which own no degree of freedom: what the step computes for them
   // (their frames, bounds and collisions) it would compute the same.
+  // Without `collisions` the copy's contact flag is off (the caller's
+  // model keeps its own): the caller asks so only where no two geoms can
+  // touch within the step, so that the test would find no contact.
   mjModel view = *m;
   if (nbody < 1 || nbody > m->nbody || ngeom < 0 || ngeom > m->ngeom) {
     snprintf(tls_error, MSG_LEN, "bp_step_leaving_out: %d bodies of %d, %d geoms of %d", nbody,
@@ -166,6 +169,9 @@ int bp_step_leaving_out(const mjModel* m, mjData* d, int nbody, int ngeom) {
   }
   view.nbody = nbody;
   view.ngeom = ngeom;
+  if (!collisions) {
+    view.opt.disableflags |= mjDSBL_CONTACT;
+  }
   GUARDED(mj_step(&view, d));
   return failed;
 }

@@ -156,6 +156,23 @@ fn pose(pos: Vector3<f64>, mat: Matrix3<f64>) -> Isometry3<f64> {
     Isometry3::from_parts(Translation3::from(pos), rot)
 }
 
+/// What a step may leave out ([`Simulation::step_leaving_out`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct LeftOut {
+    /// The model's fixed tail ([`Model::fixed_tail`]).
+    pub fixed_tail: bool,
+    /// MuJoCo's collision test.
+    pub collisions: bool,
+}
+
+impl LeftOut {
+    /// The whole step.
+    pub const NOTHING: LeftOut = LeftOut {
+        fixed_tail: false,
+        collisions: false,
+    };
+}
+
 /// An owned model and its state. Model fields that an episode changes
 /// (equality activation and data, collision masks, options) are mutated only
 /// through `&mut self`, so they never change under a running step.
@@ -204,6 +221,13 @@ pub struct Simulation {
     /// a whole step or `mj_forward` has placed them since the model or the
     /// data last changed other than by stepping.
     tail_bounds: Option<Aabb>,
+    /// Whether the frames (`xpos`, `geom_xpos`, ...) are those of the state
+    /// or of the state the last step started from: false from a write to
+    /// `qpos` until the next step or `mj_forward`.
+    frames_current: bool,
+    /// How many times the model's values may have changed (a caller that
+    /// derives something from them knows when to derive it again).
+    model_changes: u64,
 }
 
 // SAFETY: the `mjData` is owned exclusively by this value and has no thread
@@ -231,6 +255,8 @@ impl Simulation {
             poisoned: false,
             tail,
             tail_bounds: None,
+            frames_current: false,
+            model_changes: 0,
         };
         sim.forward()?;
         Ok(sim)
@@ -263,6 +289,7 @@ impl Simulation {
         let code = unsafe { sys::bp_copy_data(self.data.as_ptr(), self.model.as_ptr(), other.data.as_ptr()) };
         self.poisoned = code != 0;
         self.tail_bounds = None;
+        self.frames_current = other.frames_current;
         check("mj_copyData", code)?;
         self.seen_warnings = other.seen_warnings;
         Ok(())
@@ -272,6 +299,7 @@ impl Simulation {
     /// model's values and its full state, without allocating. Stepping
     /// both on from here gives the same steps bit for bit.
     pub fn copy_from(&mut self, other: &Simulation) -> Result<()> {
+        self.model_changes += 1;
         self.model.copy_values_from(&other.model)?;
         self.copy_state_from(other)
     }
@@ -303,6 +331,7 @@ impl Simulation {
     pub fn model_values(&mut self) -> ModelValues<'_> {
         // A value may move or resize a geom of the tail.
         self.tail_bounds = None;
+        self.model_changes += 1;
         ModelValues(&mut self.model)
     }
 
@@ -368,7 +397,7 @@ impl Simulation {
     /// error or when MuJoCo reports the state diverged (NaN or huge values in
     /// qpos/qvel/qacc/ctrl); MuJoCo then has already reset the state.
     pub fn step(&mut self) -> Result<()> {
-        self.step_leaving_out(None)
+        self.step_leaving_out(LeftOut::NOTHING)
     }
 
     /// [`Self::step`] leaving out the fixed tail ([`Model::fixed_tail`]):
@@ -379,28 +408,63 @@ impl Simulation {
     /// them, which is where they are. A whole step is taken instead if
     /// those are not known ([`Self::fixed_tail_bounds`] is `None`).
     pub fn step_without_fixed_tail(&mut self) -> Result<()> {
-        self.step_leaving_out(self.tail.filter(|_| self.tail_bounds.is_some()))
+        self.step_leaving_out(LeftOut {
+            fixed_tail: true,
+            collisions: false,
+        })
     }
 
-    /// One step, timed, leaving out `tail` if given; then the tail's bounds
-    /// placed if they are not known, and MuJoCo's warnings checked.
-    fn step_leaving_out(&mut self, tail: Option<FixedTail>) -> Result<()> {
+    /// [`Self::step`] leaving out what `out` names: the fixed tail (as
+    /// [`Self::step_without_fixed_tail`]) and the collision test, for the
+    /// caller to leave out only where no two geoms can touch within the
+    /// step, so that the test would find no contact (the step is then the
+    /// whole one's bit for bit: MuJoCo makes its constraints from the
+    /// contacts found, and there are none either way). The model's own
+    /// contact flag is not changed.
+    pub fn step_leaving_out(&mut self, out: LeftOut) -> Result<()> {
+        let tail = self.tail.filter(|_| out.fixed_tail && self.tail_bounds.is_some());
+        self.step_cut(tail, !out.collisions)
+    }
+
+    /// One step, timed, leaving out `tail` if given and the collision test
+    /// unless `collisions`; then the tail's bounds placed if they are not
+    /// known, and MuJoCo's warnings checked.
+    fn step_cut(&mut self, tail: Option<FixedTail>, collisions: bool) -> Result<()> {
         self.ensure_valid()?;
         let (m, d) = (self.model.as_ptr(), self.data.as_ptr());
+        let (nbody, ngeom) = match tail {
+            Some(t) => (t.first_body, t.first_geom),
+            None => (self.model.nbody(), self.model.ngeom()),
+        };
         let start = std::time::Instant::now();
         // SAFETY: model and data are valid and belong together; exclusive
         // access; a tail's counts are the model's own, cut at its fixed tail.
         let code = unsafe {
-            match tail {
-                None => sys::bp_step(m, d),
-                Some(t) => sys::bp_step_leaving_out(m, d, t.first_body as i32, t.first_geom as i32),
+            if tail.is_none() && collisions {
+                sys::bp_step(m, d)
+            } else {
+                sys::bp_step_leaving_out(m, d, nbody as i32, ngeom as i32, i32::from(collisions))
             }
         };
         STEP_NANOS.with(|n| n.set(n.get() + start.elapsed().as_nanos() as u64));
         self.poisoned = code != 0;
         check("mj_step", code)?;
+        self.frames_current = true;
         self.place_tail_bounds();
         self.check_warnings()
+    }
+
+    /// Whether the frames are those of the state, or of the state the last
+    /// step started from (false after a write to `qpos` until the next step
+    /// or [`Self::forward`]).
+    pub fn frames_current(&self) -> bool {
+        self.frames_current
+    }
+
+    /// How many times the model's values may have changed
+    /// ([`Self::model_values`], [`Self::copy_from`]).
+    pub fn model_changes(&self) -> u64 {
+        self.model_changes
     }
 
     /// Where the fixed tail's geoms are: the box around their bounding
@@ -435,6 +499,7 @@ impl Simulation {
         let code = unsafe { sys::bp_forward(self.model.as_ptr(), self.data.as_ptr()) };
         self.poisoned = code != 0;
         check("mj_forward", code)?;
+        self.frames_current = true;
         self.place_tail_bounds();
         self.check_warnings()
     }
@@ -506,6 +571,7 @@ impl Simulation {
         self.arrays().qpos()
     }
     pub fn qpos_mut(&mut self) -> &mut [f64] {
+        self.frames_current = false;
         self.arrays_mut().qpos()
     }
     pub fn qvel(&self) -> &[f64] {
@@ -581,6 +647,16 @@ impl Simulation {
     pub fn site_pose(&self, s: SiteId) -> Isometry3<f64> {
         let a = self.arrays();
         pose(vec3(a.site_xpos(), s.index()), mat3(a.site_xmat(), s.index()))
+    }
+    /// World position of a geom's centre (`geom_xpos`: where the last step
+    /// or `mj_forward` placed it, at the state that step started from).
+    pub fn geom_position(&self, g: GeomId) -> Vector3<f64> {
+        vec3(self.arrays().geom_xpos(), g.index())
+    }
+    /// A geom's world orientation (`geom_xmat`; a plane's normal is its z
+    /// axis).
+    pub fn geom_rotation(&self, g: GeomId) -> Matrix3<f64> {
+        mat3(self.arrays().geom_xmat(), g.index())
     }
     /// World pose of a geom.
     pub fn geom_pose(&self, g: GeomId) -> Isometry3<f64> {

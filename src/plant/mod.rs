@@ -1,6 +1,7 @@
 //! The beer-pong scene: which MJCF file to load and the named elements the
 //! rest of the program uses (joints, actuators, sites, balls, cups, cameras).
 
+pub mod contacts;
 pub mod equipment;
 pub mod gripper;
 pub mod mjcf;
@@ -183,6 +184,12 @@ pub struct Scene {
     /// Whether the model's fixed tail is a rack that only balls can touch
     /// ([`stepping::only_balls_reach`]), so that a step may leave it out.
     rack_is_tail: bool,
+    /// Whether a step may leave the collision test out.
+    pub contact_stepping: contacts::ContactStepping,
+    /// The test of whether it may (`None`: it never may), made for the
+    /// model's values as they were after this many changes
+    /// ([`Simulation::model_changes`]).
+    contact_reach: (u64, Option<contacts::ContactReach>),
     /// The model's own integrator, which a loose ball flies under.
     accurate_integrator: crate::mujoco::Integrator,
     /// Which balls are loose.
@@ -229,6 +236,14 @@ fn rack_is_tail(model: &Model, ids: &SceneIds) -> bool {
     stepping::only_balls_reach(&tail_masks, &moving)
 }
 
+/// The collision test's reach for `model` ([`contacts::ContactReach::of`]),
+/// the rack left to its own test where it is the model's tail.
+fn contact_reach(model: &Model, ids: &SceneIds, rack_is_tail: bool) -> Option<contacts::ContactReach> {
+    let tail = model.fixed_tail().filter(|_| rack_is_tail);
+    let balls: Vec<GeomId> = ids.balls.iter().map(|b| b.geom).collect();
+    contacts::ContactReach::of(model, &balls, tail.map(|t| t.first_geom))
+}
+
 /// Collision masks of a free ball and of a held one (see `mjcf/common.xml`).
 const BALL_FREE_MASK: (i32, i32) = (1, 3);
 const BALL_HELD_MASK: (i32, i32) = (1, 1);
@@ -260,6 +275,10 @@ impl Scene {
         let nominal = crate::world::uncertainty::Nominal::of(sim.model(), &ids);
         let accurate_integrator = sim.model().integrator();
         let rack_is_tail = rack_is_tail(sim.model(), &ids);
+        let contact_reach = (
+            sim.model_changes(),
+            contact_reach(sim.model(), &ids, rack_is_tail),
+        );
         Ok(Scene {
             sim,
             ids,
@@ -272,6 +291,8 @@ impl Scene {
             stepping: Default::default(),
             rack_stepping: Default::default(),
             rack_is_tail,
+            contact_stepping: Default::default(),
+            contact_reach,
             accurate_integrator,
             looseness: Default::default(),
         })
@@ -302,6 +323,8 @@ impl Scene {
             stepping,
             rack_stepping,
             rack_is_tail,
+            contact_stepping,
+            contact_reach,
             accurate_integrator,
             looseness,
         } = other;
@@ -315,6 +338,11 @@ impl Scene {
         self.stepping = *stepping;
         self.rack_stepping = *rack_stepping;
         self.rack_is_tail = *rack_is_tail;
+        self.contact_stepping = *contact_stepping;
+        // Made for the values now copied, if it was made for other's own.
+        let fresh = contact_reach.0 == other.sim.model_changes();
+        self.contact_reach.0 = if fresh { self.sim.model_changes() } else { u64::MAX };
+        self.contact_reach.1.clone_from(&contact_reach.1);
         self.accurate_integrator = *accurate_integrator;
         self.looseness = *looseness;
         Ok(())
@@ -494,6 +522,27 @@ impl Scene {
         })
     }
 
+    /// Whether the next step may leave the collision test out: every ball
+    /// apart from all it may touch ([`contacts::ContactReach::apart`]), and
+    /// clear of the rack where the rack is the model's tail.
+    pub fn collisions_left_out(&self) -> bool {
+        self.collisions_left_out_given(self.rack_left_out())
+    }
+
+    /// [`Self::collisions_left_out`] with the rack left out or not.
+    fn collisions_left_out_given(&self, rack_left_out: bool) -> bool {
+        let (made, reach) = &self.contact_reach;
+        let current = *made == self.sim.model_changes() && self.sim.frames_current();
+        let Some(reach) = reach
+            .as_ref()
+            .filter(|_| current && self.contact_stepping == contacts::ContactStepping::LeftOutWhileApart)
+        else {
+            return false;
+        };
+        let speeds: [f64; NUM_BALLS] = std::array::from_fn(|i| self.ball_speed(i));
+        (rack_left_out || !self.rack_is_tail) && reach.apart(&self.sim, &speeds)
+    }
+
     /// Whether any ball is loose ([`stepping::Looseness`]).
     pub fn any_ball_loose(&self) -> bool {
         self.any_loose_with(self.held_ball())
@@ -630,11 +679,16 @@ impl Scene {
         let in_play = held.is_some() || self.any_loose_with(held);
         let integrator = stepping::integrator(self.stepping, self.accurate_integrator, in_play);
         self.sim.set_integrator(integrator);
-        if self.rack_left_out() {
-            self.sim.step_without_fixed_tail()?;
-        } else {
-            self.sim.step()?;
+        if self.contact_reach.0 != self.sim.model_changes() {
+            let reach = contact_reach(self.sim.model(), &self.ids, self.rack_is_tail);
+            self.contact_reach = (self.sim.model_changes(), reach);
         }
+        let fixed_tail = self.rack_left_out();
+        let collisions = self.collisions_left_out_given(fixed_tail);
+        self.sim.step_leaving_out(crate::mujoco::LeftOut {
+            fixed_tail,
+            collisions,
+        })?;
         for i in 0..NUM_BALLS {
             let speed = self.ball_speed(i);
             self.looseness[i].update(held == Some(i), speed);
