@@ -180,7 +180,13 @@ fn the_calibration_tour_leaves_the_balls_where_they_lie() {
         let knowledge = Knowledge::load(BallKind::Pingpong).unwrap();
         let mut runner = Runner::new(&mut world, knowledge.limits);
         runner.wait(0.1).unwrap();
-        calibration::calibrate(&mut runner, &knowledge, &CalibrationConfig::default()).unwrap();
+        calibration::calibrate(
+            &mut runner,
+            &knowledge,
+            &CalibrationConfig::default(),
+            &Default::default(),
+        )
+        .unwrap();
         for (i, p) in placed.iter().enumerate() {
             let moved = (world.truth().true_ball_position(i) - p).xy().norm();
             assert!(moved < 1e-3, "ball {i} at {p:?} moved {moved} m");

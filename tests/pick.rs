@@ -484,7 +484,7 @@ fn the_descent_blends_into_the_approach_above_the_ball() {
     let mut starts = vec![("parked", PARK_POSE)];
     for table in [Table::Seed, Table::Regulation] {
         let k = Knowledge::for_layout(BallKind::Seed, Layout::new(table, Rack::Ten)).unwrap();
-        let last = *tour(&k, &CalibrationConfig::default(), READY_POSE)
+        let last = *tour(&k, &CalibrationConfig::default(), READY_POSE, &Default::default())
             .last()
             .unwrap();
         starts.push((
@@ -584,7 +584,7 @@ fn the_reach_from_the_calibration_touches_no_ball() {
     for table in [Table::Seed, Table::Regulation] {
         let layout = Layout::new(table, Rack::Ten);
         let k = Knowledge::for_layout(BallKind::Seed, layout).unwrap();
-        let start = *tour(&k, &CalibrationConfig::default(), READY_POSE)
+        let start = *tour(&k, &CalibrationConfig::default(), READY_POSE, &Default::default())
             .last()
             .unwrap();
         let mut scene = Scene::load_layout(BallKind::Seed, layout).unwrap();

@@ -29,6 +29,7 @@ use nalgebra::{
     DMatrix, DVector, Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3,
 };
 use serde::Serialize;
+use std::cell::RefCell;
 
 /// The brain's nominal camera spec: vertical field of view (degrees) of the
 /// overhead camera, as its datasheet would give it (the lens is not
@@ -171,8 +172,14 @@ fn presenting_pose(ball: &Vector3<f64>, ball_in_ee: &Vector3<f64>, camera: &Vect
 /// The poses that show the marker to the nominal camera at each of
 /// `cfg.ball_targets` that the arm can reach from `start` and keep clear
 /// of the table, in the order it goes through them: the quickest such
-/// tour that ends at the parking pose ([`tour::quickest`]).
-pub fn tour(knowledge: &Knowledge, cfg: &CalibrationConfig, start: Joints) -> Vec<Joints> {
+/// tour that ends at the parking pose ([`tour::quickest`]), the moves
+/// between places that earlier tours checked taken from `known`.
+pub fn tour(
+    knowledge: &Knowledge,
+    cfg: &CalibrationConfig,
+    start: Joints,
+    known: &RefCell<tour::KnownMoves>,
+) -> Vec<Joints> {
     let (w, h) = cfg.image_size;
     let camera = nominal_camera(knowledge.layout.table, w, h).position;
     let places: Vec<Vec<Joints>> = cfg
@@ -188,14 +195,20 @@ pub fn tour(knowledge: &Knowledge, cfg: &CalibrationConfig, start: Joints) -> Ve
         clearance: cfg.clearance,
         limits: &knowledge.limits,
         speed_fraction: cfg.speed_fraction,
+        known: Some(known),
     };
     tour::quickest(start, &places, &spec)
 }
 
 /// Shows the hand's marker to the camera at each of `cfg.ball_targets`,
 /// measures, and fits the camera. Poses the arm cannot reach, or where the
-/// marker is not wholly in view, are skipped.
-pub fn calibrate(runner: &mut Runner, knowledge: &Knowledge, cfg: &CalibrationConfig) -> Result<Calibration> {
+/// marker is not wholly in view, are skipped. `known`: as for [`tour()`].
+pub fn calibrate(
+    runner: &mut Runner,
+    knowledge: &Knowledge,
+    cfg: &CalibrationConfig,
+    known: &RefCell<tour::KnownMoves>,
+) -> Result<Calibration> {
     let (w, h) = cfg.image_size;
     let radius = knowledge.marker_radius;
     let ball_in_ee = &knowledge.marker_in_ee;
@@ -203,7 +216,7 @@ pub fn calibrate(runner: &mut Runner, knowledge: &Knowledge, cfg: &CalibrationCo
     runner.fingers = FINGERS_OPEN;
     let mut observations = Vec::new();
     log::trace!("calibration tour from {:.4?}", runner.hold);
-    for q in tour(knowledge, cfg, runner.hold) {
+    for q in tour(knowledge, cfg, runner.hold, known) {
         runner.move_to(q, cfg.speed_fraction)?;
         runner.wait(cfg.settle_s)?;
         let q = runner.sense().q;
@@ -421,8 +434,11 @@ mod tests {
             let layout = crate::layout::Layout::new(table, crate::layout::Rack::Ten);
             let k = Knowledge::for_layout(crate::plant::BallKind::Seed, layout).unwrap();
             let camera = nominal_camera(table, cfg.image_size.0, cfg.image_size.1).position;
+            let known = RefCell::new(tour::KnownMoves::default());
             for start in starts {
-                let poses = tour(&k, &cfg, start);
+                let poses = tour(&k, &cfg, start, &known);
+                let alone = tour(&k, &cfg, start, &RefCell::default());
+                assert_eq!(poses, alone, "{table:?}: the known moves changed the tour");
                 assert!(poses.len() > cfg.min_poses, "only {} poses", poses.len());
                 let mut at = start;
                 for q in &poses {
@@ -454,6 +470,14 @@ mod tests {
                 assert!(moves + home <= g_moves + g_home + 1e-9);
                 assert!(home <= 1.0, "{table:?}: the tour ends at {at:?}");
             }
+            // The four starts' tours weighed the same moves between places.
+            let after_one = {
+                let one = RefCell::new(tour::KnownMoves::default());
+                tour(&k, &cfg, starts[0], &one);
+                one.borrow().len()
+            };
+            assert!(after_one > 0);
+            assert_eq!(known.borrow().len(), after_one, "{table:?}: the known moves grew");
         }
     }
 }

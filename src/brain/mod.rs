@@ -207,6 +207,8 @@ pub struct Player<T: ThrowPlanner> {
     pub cups: CupConfig,
     /// Image size of the looks at the table.
     pub camera_size: (u32, u32),
+    /// The calibration tours' moves between places checked so far.
+    tour_moves: std::cell::RefCell<tour::KnownMoves>,
 }
 
 /// The player for `planner`, loaded from the brain's own files and told
@@ -235,6 +237,7 @@ impl<T: ThrowPlanner> Player<T> {
             calibration: CalibrationConfig::default(),
             cups: CupConfig::default(),
             camera_size: (640, 480),
+            tour_moves: Default::default(),
         })
     }
 
@@ -285,7 +288,8 @@ impl<T: ThrowPlanner> Player<T> {
         runner.latency_ticks = latency_ticks;
         log::debug!("measured command latency: {latency_ticks} ticks");
         log.latency_ticks = Some(latency_ticks);
-        let calibration = calibration::calibrate(runner, &self.knowledge, &self.calibration)?;
+        let calibration =
+            calibration::calibrate(runner, &self.knowledge, &self.calibration, &self.tour_moves)?;
         let camera = calibration.camera_at(self.camera_size.0, self.camera_size.1);
         log.calibration_rms_px = Some(calibration.rms_px);
         log.camera = Some(camera.clone());

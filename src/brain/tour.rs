@@ -14,6 +14,8 @@ use crate::brain::kinematics::{self, Joints};
 use crate::brain::knowledge::PARK_POSE;
 use crate::brain::limits::Limits;
 use nalgebra::Isometry3;
+use std::cell::RefCell;
+use std::collections::HashMap;
 
 /// What a place left out costs (s): more than any tour's moves, so that a
 /// place is left out only where no clear way leads through it.
@@ -42,6 +44,43 @@ pub struct TourSpec<'a> {
     pub limits: &'a Limits,
     /// The share of the limits the moves use.
     pub speed_fraction: f64,
+    /// The moves between places whose clearance earlier tours checked.
+    pub known: Option<&'a RefCell<KnownMoves>>,
+}
+
+/// The moves between a tour's places (and from its last to the parking
+/// pose) that a brain's tours have checked for clearance, kept for the
+/// next tour: from another start (the encoders' reading of the same pose)
+/// a tour stands at its places at the same angles, so it weighs the same
+/// moves between them, and the check (the arm's kinematics every 0.02 rad)
+/// is a sweep episode's 2 %. Moves from the start are checked every time
+/// and not kept, so that the moves kept do not grow with the tours.
+#[derive(Debug, Default)]
+pub struct KnownMoves(HashMap<[u64; 14], bool>);
+
+impl KnownMoves {
+    /// How many moves are kept.
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    /// Whether the move from `a` to `b` keeps `spec`'s clearance, checked
+    /// once.
+    fn is_clear(&mut self, a: &Joints, b: &Joints, spec: &TourSpec) -> bool {
+        let mut key = [0; 14];
+        let values = a.iter().chain(b).chain([&spec.table_z, &spec.clearance]);
+        for (k, v) in key.iter_mut().zip(values) {
+            *k = v.to_bits();
+        }
+        *self
+            .0
+            .entry(key)
+            .or_insert_with(|| clearance::move_is_clear(a, b, spec.table_z, spec.clearance))
+    }
 }
 
 /// The joint solutions for `pose` that keep the arm `clearance` over the
@@ -67,11 +106,14 @@ fn max_difference(a: &Joints, b: &Joints) -> f64 {
 }
 
 /// `q` turned by whole turns, joint by joint, to the angles nearest `near`
-/// within the joints' range.
+/// within the joints' range. Each angle is `q`'s plus a whole number of
+/// turns, so that its bits depend on `q` and that number alone, not on
+/// `near`'s: tours from nearby starts then stand at the same angles and
+/// weigh the same moves ([`KnownMoves`]).
 pub fn nearest_turn(q: &Joints, near: &Joints) -> Joints {
     let (limit, turn) = (kinematics::JOINT_LIMIT, std::f64::consts::TAU);
     std::array::from_fn(|i| {
-        let a = near[i] + kinematics::wrap(q[i] - near[i]);
+        let a = q[i] + turn * ((near[i] - q[i]) / turn).round();
         if a > limit {
             a - turn
         } else if a < -limit {
@@ -96,12 +138,14 @@ pub fn quickest(start: Joints, candidates: &[Vec<Joints>], spec: &TourSpec) -> V
         let row = here
             .iter()
             .map(|q| {
-                let reach = |from: &Joints, cost: f64, skipped: usize, prev, bound: f64| {
-                    let at = nearest_turn(q, from);
-                    let cost = cost + move_time(from, &at, spec) + SKIP_COST * skipped as f64;
-                    let cost = clear_or_infinite(cost, bound, from, &at, spec);
-                    Best { cost, at, from: prev }
-                };
+                let reach =
+                    |from: &Joints, cost: f64, skipped: usize, prev: Option<(usize, usize)>, bound: f64| {
+                        let at = nearest_turn(q, from);
+                        let cost = cost + move_time(from, &at, spec) + SKIP_COST * skipped as f64;
+                        let known = spec.known.filter(|_| prev.is_some());
+                        let cost = clear_or_infinite(cost, bound, from, &at, spec, known);
+                        Best { cost, at, from: prev }
+                    };
                 let mut b = reach(&start, 0.0, p, None, f64::INFINITY);
                 for (back, row) in best.iter().enumerate().skip(p.saturating_sub(MAX_SKIPPED + 1)) {
                     for (c, before) in row.iter().enumerate() {
@@ -123,7 +167,7 @@ pub fn quickest(start: Joints, candidates: &[Vec<Joints>], spec: &TourSpec) -> V
             let bound = last.map_or(f64::INFINITY, |(cost, _)| cost);
             let home = move_time(&b.at, &PARK_POSE, spec);
             let cost = b.cost + home + SKIP_COST * (n - 1 - p) as f64;
-            let cost = clear_or_infinite(cost, bound, &b.at, &PARK_POSE, spec);
+            let cost = clear_or_infinite(cost, bound, &b.at, &PARK_POSE, spec, spec.known);
             if cost.is_finite() && cost < bound {
                 last = Some((cost, (p, c)));
             }
@@ -148,13 +192,23 @@ fn move_time(a: &Joints, b: &Joints, spec: &TourSpec) -> f64 {
 /// move comes closer to the table than the tour's clearance. A cost of
 /// `bound` or more cannot make a quicker tour, so its move's clearance
 /// (the costly part: the arm's kinematics every 0.02 rad) is not checked
-/// and it counts as infinite.
-fn clear_or_infinite(cost: f64, bound: f64, a: &Joints, b: &Joints, spec: &TourSpec) -> f64 {
-    if cost < bound && clearance::move_is_clear(a, b, spec.table_z, spec.clearance) {
-        cost
-    } else {
-        f64::INFINITY
+/// and it counts as infinite. A move in `known` is checked there once.
+fn clear_or_infinite(
+    cost: f64,
+    bound: f64,
+    a: &Joints,
+    b: &Joints,
+    spec: &TourSpec,
+    known: Option<&RefCell<KnownMoves>>,
+) -> f64 {
+    if cost >= bound {
+        return f64::INFINITY;
     }
+    let clear = match known {
+        Some(known) => known.borrow_mut().is_clear(a, b, spec),
+        None => clearance::move_is_clear(a, b, spec.table_z, spec.clearance),
+    };
+    if clear { cost } else { f64::INFINITY }
 }
 
 #[cfg(test)]
@@ -190,6 +244,7 @@ mod tests {
             clearance: 0.0,
             limits: &lim,
             speed_fraction: 0.9,
+            known: None,
         };
         let places = [vec![0.3], vec![0.8, -0.6], vec![1.6, -0.7]];
         let expected: Vec<Joints> = [0.3, -0.6, -0.7].map(turned).to_vec();

@@ -286,11 +286,15 @@ impl Twin {
         Ok(None)
     }
 
-    /// Whether the imagined ball is let go and out of the hand's reach.
+    /// Whether the imagined ball is let go, out of the arm's and the hand's
+    /// reach (no geom of theirs can touch it within the next step) and
+    /// moving away from the hand: from then on the braking arm falls behind
+    /// it.
     fn ball_clear_of_hand(&self) -> bool {
         let s = &self.scene;
-        let grip = s.sim.site_pose(s.ids.grip).translation.vector;
-        s.held_ball().is_none() && (self.ball_position() - grip).norm() > HAND_CLEARANCE
+        let hand = s.sim.body_position(s.ids.hand);
+        let away = (self.ball_position() - hand).dot(&(s.ball_velocity(0) - s.sim.body_velocity(s.ids.hand)));
+        s.held_ball().is_none() && away > 0.0 && s.ball_apart_from_arm(0) == Some(true)
     }
 
     /// The free flight from the imagined ball's state now, by the flight
@@ -357,11 +361,6 @@ impl Body for Watching<'_> {
         self.twin.capture_window(width, height, window)
     }
 }
-
-/// A ball centre farther than this from the grip site touches no part of
-/// the hand: the fingertips reach about 6 cm around it (`mjcf/hand.xml`),
-/// plus the ball's radius (2.5 cm) and a margin.
-const HAND_CLEARANCE: f64 = 0.15;
 
 /// Where the segment `a`–`b` comes down through height `z`.
 fn crossing(a: Vector3<f64>, b: Vector3<f64>, z: f64) -> Vector3<f64> {

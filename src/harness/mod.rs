@@ -38,5 +38,5 @@ pub fn run_calibration(world: &mut World, seed: u64, cfg: &CalibrationConfig) ->
     let knowledge = Knowledge::for_layout(world.ball_kind(), world.truth().layout)?;
     let mut runner = Runner::new(world, knowledge.limits);
     runner.wait(0.1)?;
-    calibrate(&mut runner, &knowledge, cfg)
+    calibrate(&mut runner, &knowledge, cfg, &Default::default())
 }

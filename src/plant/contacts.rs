@@ -150,22 +150,32 @@ impl ContactReach {
         let m = sim.model();
         let travel = 2.0 * m.timestep();
         let arm = travel * self.arm_speed(sim);
-        let ball_at = |b: &Reach| sim.geom_position(b.geom);
-        self.balls.iter().enumerate().all(|(i, ball)| {
-            let (centre, masks) = (ball_at(ball), m.geom_collision(ball.geom));
+        (0..self.balls.len()).all(|i| {
+            let (ball, masks) = (&self.balls[i], m.geom_collision(self.balls[i].geom));
+            let centre = sim.geom_position(ball.geom);
             let gap = ball.radius + CONTACT_GUARD + travel * speeds[i];
             let from_balls = self.balls[i + 1..].iter().zip(&speeds[i + 1..]).all(|(b, &s)| {
                 !masks_touch(masks, m.geom_collision(b.geom))
-                    || (ball_at(b) - centre).norm() > gap + b.radius + travel * s
+                    || (sim.geom_position(b.geom) - centre).norm() > gap + b.radius + travel * s
             });
-            from_balls
-                && self.others.iter().all(|o| {
-                    if !masks_touch(masks, m.geom_collision(o.geom)) {
-                        return true;
-                    }
-                    o.distance(sim, &centre) > gap + o.radius + if o.moving { arm } else { 0.0 }
-                })
+            let touchable = self
+                .others
+                .iter()
+                .filter(|o| masks_touch(masks, m.geom_collision(o.geom)));
+            from_balls && apart_from(sim, &centre, gap, arm, touchable)
         })
+    }
+
+    /// Whether ball `i`, moving at `speed`, is apart from every moving geom
+    /// but the balls' (the arm's and the hand's) within the next step,
+    /// whatever its masks.
+    pub fn apart_from_arm(&self, sim: &Simulation, i: usize, speed: f64) -> bool {
+        let travel = 2.0 * sim.model().timestep();
+        let ball = &self.balls[i];
+        let gap = ball.radius + CONTACT_GUARD + travel * speed;
+        let arm = travel * self.arm_speed(sim);
+        let moving = self.others.iter().filter(|o| o.moving);
+        apart_from(sim, &sim.geom_position(ball.geom), gap, arm, moving)
     }
 
     /// A bound on the speed of any point of the moving non-ball geoms.
@@ -176,6 +186,18 @@ impl ContactReach {
             .map(|&(dof, lever)| qvel[dof].abs() * lever)
             .sum()
     }
+}
+
+/// Whether a sphere about `centre` of radius `gap` is apart from each of
+/// `geoms`, a moving one by `arm` more.
+fn apart_from<'r>(
+    sim: &Simulation,
+    centre: &Vector3<f64>,
+    gap: f64,
+    arm: f64,
+    mut geoms: impl Iterator<Item = &'r Reach>,
+) -> bool {
+    geoms.all(|o| o.distance(sim, centre) > gap + o.radius + if o.moving { arm } else { 0.0 })
 }
 
 /// Each moving non-ball body's joint, with its lever ([`ContactReach`]);

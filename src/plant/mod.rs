@@ -531,16 +531,31 @@ impl Scene {
 
     /// [`Self::collisions_left_out`] with the rack left out or not.
     fn collisions_left_out_given(&self, rack_left_out: bool) -> bool {
-        let (made, reach) = &self.contact_reach;
-        let current = *made == self.sim.model_changes() && self.sim.frames_current();
-        let Some(reach) = reach
-            .as_ref()
-            .filter(|_| current && self.contact_stepping == contacts::ContactStepping::LeftOutWhileApart)
+        let Some(reach) = self
+            .current_contact_reach()
+            .filter(|_| self.contact_stepping == contacts::ContactStepping::LeftOutWhileApart)
         else {
             return false;
         };
         let speeds: [f64; NUM_BALLS] = std::array::from_fn(|i| self.ball_speed(i));
         (rack_left_out || !self.rack_is_tail) && reach.apart(&self.sim, &speeds)
+    }
+
+    /// Whether ball `i` is apart from the arm and the hand within the next
+    /// step ([`contacts::ContactReach::apart_from_arm`]); `None` where the
+    /// scene cannot tell (its masks let other geoms touch, or its frames or
+    /// values changed since its last step).
+    pub fn ball_apart_from_arm(&self, i: usize) -> Option<bool> {
+        let reach = self.current_contact_reach()?;
+        Some(reach.apart_from_arm(&self.sim, i, self.ball_speed(i)))
+    }
+
+    /// The collision test's reach, if it holds for the model's values and
+    /// the frames are the state's (or the last step's start's).
+    fn current_contact_reach(&self) -> Option<&contacts::ContactReach> {
+        let (made, reach) = &self.contact_reach;
+        let current = *made == self.sim.model_changes() && self.sim.frames_current();
+        reach.as_ref().filter(|_| current)
     }
 
     /// Whether any ball is loose ([`stepping::Looseness`]).
