@@ -423,6 +423,8 @@ fn a_step_short_of_contacts_or_constraint_rows_is_an_error() {
 struct LeftOut {
     rack: bool,
     collisions: bool,
+    /// The geoms left out of the test where it ran.
+    geoms: usize,
     /// The hand held a ball as the step began.
     held: bool,
     /// The whole step's collision test found a contact.
@@ -454,6 +456,8 @@ fn step_beside_the_whole_scene_under(
     let mut left_out = Vec::with_capacity(steps);
     for k in 0..steps {
         let (rack, collisions) = (scene.rack_left_out(), scene.collisions_left_out());
+        let geoms = scene.geoms_left_out().len();
+        assert!(whole.geoms_left_out().is_empty());
         let held = scene.held_ball().is_some();
         assert!(!whole.rack_left_out() && !whole.collisions_left_out());
         scene.step_under(&command(k)).unwrap();
@@ -464,6 +468,7 @@ fn step_beside_the_whole_scene_under(
         left_out.push(LeftOut {
             rack,
             collisions,
+            geoms,
             held,
             contact,
         });
@@ -508,6 +513,13 @@ fn the_collision_test_is_left_out_only_while_the_balls_are_apart_and_changes_no_
         let apart = left_out.iter().take_while(|l| l.collisions).count();
         assert!((230..270).contains(&apart), "{kind:?}: {apart} steps apart");
         assert!(left_out.iter().any(|l| l.contact), "{kind:?}: no contact");
+        // Where the test ran, the arm, the table's legs and the floor were
+        // far from the balls.
+        let fewest = left_out.iter().filter(|l| !l.collisions).map(|l| l.geoms).min();
+        assert!(
+            fewest >= Some(10),
+            "{kind:?}: at fewest {fewest:?} geoms left out"
+        );
     }
 }
 
@@ -550,6 +562,14 @@ fn an_imagined_swing_leaves_the_collision_test_out_while_nothing_can_touch_the_b
         assert!(
             tested > 20 && skipped > 20 && free.iter().any(|l| l.contact),
             "{kind:?}: {tested} steps tested and {skipped} left out after the let-go"
+        );
+        // Near the fingers the test ran without the geoms far from the ball
+        // (the table's legs and the floor at least), and with the hand's.
+        let near: Vec<usize> = free.iter().filter(|l| !l.collisions).map(|l| l.geoms).collect();
+        let all = scene.sim.model().ngeom() - 2;
+        assert!(
+            near.iter().all(|&n| n >= 5 && n < all),
+            "{kind:?}: geoms left out {near:?} of {all}"
         );
     }
 }

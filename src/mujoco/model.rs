@@ -768,6 +768,11 @@ impl Model {
         let a = self.arrays();
         (a.geom_contype()[g.index()], a.geom_conaffinity()[g.index()])
     }
+    /// Every geom's collision masks: `contype` and `conaffinity`.
+    pub(crate) fn geom_masks(&self) -> (&[i32], &[i32]) {
+        let a = self.arrays();
+        (a.geom_contype(), a.geom_conaffinity())
+    }
     /// Sets the collision masks of a geom. Does not change any array size.
     pub fn set_geom_collision(&mut self, g: GeomId, contype: i32, conaffinity: i32) {
         let mut a = self.arrays_mut();

@@ -151,7 +151,8 @@ int bp_step(const mjModel* m, mjData* d) {
   return failed;
 }
 
-int bp_step_leaving_out(const mjModel* m, mjData* d, int nbody, int ngeom, int collisions) {
+int bp_step_leaving_out(const mjModel* m, mjData* d, int nbody, int ngeom, int collisions,
+                        const int* contype, const int* conaffinity) {
   // A shallow copy of the model (its arrays are shared, not copied) that
   // ends at body `nbody` and geom `ngeom`: MuJoCo's loops over bodies and
   // geoms stop there, and the arrays sized for the whole model stay valid.
@@ -160,7 +161,10 @@ int bp_step_leaving_out(const mjModel* m, mjData* d, int nbody, int ngeom, int c
   // (their frames, bounds and collisions) it would compute the same.
   // Without `collisions` the copy's contact flag is off (the caller's
   // model keeps its own): the caller asks so only where no two geoms can
-  // touch within the step, so that the test would find no contact.
+  // touch within the step, so that the test would find no contact. Given
+  // `contype` and `conaffinity` (ngeom each), the copy's masks are those:
+  // the caller clears a geom's only where nothing can touch it within the
+  // step, so that the test finds the same contacts without it.
   mjModel view = *m;
   if (nbody < 1 || nbody > m->nbody || ngeom < 0 || ngeom > m->ngeom) {
     snprintf(tls_error, MSG_LEN, "bp_step_leaving_out: %d bodies of %d, %d geoms of %d", nbody,
@@ -171,6 +175,11 @@ int bp_step_leaving_out(const mjModel* m, mjData* d, int nbody, int ngeom, int c
   view.ngeom = ngeom;
   if (!collisions) {
     view.opt.disableflags |= mjDSBL_CONTACT;
+  }
+  if (contype && conaffinity) {
+    // MuJoCo reads the masks only.
+    view.geom_contype = (int*)contype;
+    view.geom_conaffinity = (int*)conaffinity;
   }
   GUARDED(mj_step(&view, d));
   return failed;

@@ -37,9 +37,11 @@ int bp_copy_model_into(mjModel* dest, const mjModel* src);
 int bp_copy_data(mjData* dest, const mjModel* m, const mjData* src);
 int bp_step(const mjModel* m, mjData* d);
 // `mj_step` on the model cut to its first `nbody` bodies and `ngeom` geoms
-// (the bodies left out must be fixed ones at the end of the tree), and
-// without the collision test unless `collisions`.
-int bp_step_leaving_out(const mjModel* m, mjData* d, int nbody, int ngeom, int collisions);
+// (the bodies left out must be fixed ones at the end of the tree), without
+// the collision test unless `collisions`, and with the geoms' collision
+// masks `contype` and `conaffinity` if given (else the model's).
+int bp_step_leaving_out(const mjModel* m, mjData* d, int nbody, int ngeom, int collisions,
+                        const int* contype, const int* conaffinity);
 int bp_forward(const mjModel* m, mjData* d);
 int bp_reset_data(const mjModel* m, mjData* d);
 int bp_set_const(mjModel* m, mjData* d);

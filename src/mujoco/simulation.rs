@@ -158,18 +158,22 @@ fn pose(pos: Vector3<f64>, mat: Matrix3<f64>) -> Isometry3<f64> {
 
 /// What a step may leave out ([`Simulation::step_leaving_out`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct LeftOut {
+pub struct LeftOut<'a> {
     /// The model's fixed tail ([`Model::fixed_tail`]).
     pub fixed_tail: bool,
     /// MuJoCo's collision test.
     pub collisions: bool,
+    /// These geoms from the collision test (their masks cleared for the
+    /// step).
+    pub geoms: &'a [GeomId],
 }
 
-impl LeftOut {
+impl LeftOut<'_> {
     /// The whole step.
-    pub const NOTHING: LeftOut = LeftOut {
+    pub const NOTHING: LeftOut<'static> = LeftOut {
         fixed_tail: false,
         collisions: false,
+        geoms: &[],
     };
 }
 
@@ -228,6 +232,9 @@ pub struct Simulation {
     /// How many times the model's values may have changed (a caller that
     /// derives something from them knows when to derive it again).
     model_changes: u64,
+    /// The collision masks of a step that leaves geoms out of the test
+    /// (`contype`, `conaffinity`; empty until one does).
+    step_masks: (Vec<i32>, Vec<i32>),
 }
 
 // SAFETY: the `mjData` is owned exclusively by this value and has no thread
@@ -257,6 +264,7 @@ impl Simulation {
             tail_bounds: None,
             frames_current: false,
             model_changes: 0,
+            step_masks: Default::default(),
         };
         sim.forward()?;
         Ok(sim)
@@ -410,7 +418,7 @@ impl Simulation {
     pub fn step_without_fixed_tail(&mut self) -> Result<()> {
         self.step_leaving_out(LeftOut {
             fixed_tail: true,
-            collisions: false,
+            ..LeftOut::NOTHING
         })
     }
 
@@ -420,16 +428,31 @@ impl Simulation {
     /// step, so that the test would find no contact (the step is then the
     /// whole one's bit for bit: MuJoCo makes its constraints from the
     /// contacts found, and there are none either way). The model's own
-    /// contact flag is not changed.
+    /// contact flag is not changed. Likewise `out.geoms`, for the caller to
+    /// name only geoms that nothing can touch within the step: MuJoCo then
+    /// neither bounds them nor pairs them, and finds the same contacts.
     pub fn step_leaving_out(&mut self, out: LeftOut) -> Result<()> {
         let tail = self.tail.filter(|_| out.fixed_tail && self.tail_bounds.is_some());
-        self.step_cut(tail, !out.collisions)
+        let masked = !out.collisions && !out.geoms.is_empty();
+        if masked {
+            let (contype, conaffinity) = self.model.geom_masks();
+            let (t, a) = &mut self.step_masks;
+            t.clear();
+            t.extend_from_slice(contype);
+            a.clear();
+            a.extend_from_slice(conaffinity);
+            for g in out.geoms {
+                let g = self.model.check_id(*g)?.index();
+                (t[g], a[g]) = (0, 0);
+            }
+        }
+        self.step_cut(tail, !out.collisions, masked)
     }
 
     /// One step, timed, leaving out `tail` if given and the collision test
     /// unless `collisions`; then the tail's bounds placed if they are not
     /// known, and MuJoCo's warnings checked.
-    fn step_cut(&mut self, tail: Option<FixedTail>, collisions: bool) -> Result<()> {
+    fn step_cut(&mut self, tail: Option<FixedTail>, collisions: bool, masked: bool) -> Result<()> {
         self.ensure_valid()?;
         let (m, d) = (self.model.as_ptr(), self.data.as_ptr());
         let (nbody, ngeom) = match tail {
@@ -437,13 +460,20 @@ impl Simulation {
             None => (self.model.nbody(), self.model.ngeom()),
         };
         let start = std::time::Instant::now();
+        let (contype, conaffinity) = match masked {
+            true => (self.step_masks.0.as_ptr(), self.step_masks.1.as_ptr()),
+            false => (std::ptr::null(), std::ptr::null()),
+        };
         // SAFETY: model and data are valid and belong together; exclusive
-        // access; a tail's counts are the model's own, cut at its fixed tail.
+        // access; a tail's counts are the model's own, cut at its fixed tail;
+        // the masks, where given, hold one number a geom of the model and
+        // live through the call.
         let code = unsafe {
-            if tail.is_none() && collisions {
+            if tail.is_none() && collisions && !masked {
                 sys::bp_step(m, d)
             } else {
-                sys::bp_step_leaving_out(m, d, nbody as i32, ngeom as i32, i32::from(collisions))
+                let (nb, ng, c) = (nbody as i32, ngeom as i32, i32::from(collisions));
+                sys::bp_step_leaving_out(m, d, nb, ng, c, contype, conaffinity)
             }
         };
         STEP_NANOS.with(|n| n.set(n.get() + start.elapsed().as_nanos() as u64));

@@ -9,15 +9,19 @@
 //! would find nothing; the step then leaves it out
 //! ([`crate::mujoco::Simulation::step_leaving_out`]) and is the whole one's
 //! bit for bit (`tests/physics.rs`). In the world a ball rests on the table
-//! at nearly every step, so there it seldom applies and costs a few distances.
+//! at nearly every step, so there the test runs; but it need not bound and
+//! pair the geoms that are apart from every ball (the arm away from them,
+//! the table's legs, the floor), and the step leaves those out of it
+//! ([`ContactReach::untouched`]), again bit for bit.
 
 use crate::mujoco::{ElementId, GeomId, JointId, JointKind, Model, Simulation};
 use nalgebra::Vector3;
 
-/// Whether a step may leave the collision test out.
+/// Whether a step may leave the collision test, or geoms from it, out.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ContactStepping {
-    /// Left out while every ball is apart from all it may touch.
+    /// The test left out while every ball is apart from all it may touch,
+    /// and else the geoms apart from every ball.
     #[default]
     LeftOutWhileApart,
     /// In every step (the reference the other is measured against).
@@ -164,6 +168,30 @@ impl ContactReach {
                 .filter(|o| masks_touch(masks, m.geom_collision(o.geom)));
             from_balls && apart_from(sim, &centre, gap, arm, touchable)
         })
+    }
+
+    /// Writes to `out` every geom other than the balls' that is apart from
+    /// each ball its masks let touch it within the next step: the collision
+    /// test may leave them out (the arm far from the balls, the table's legs
+    /// and the floor), and finds the same contacts.
+    pub fn untouched(&self, sim: &Simulation, speeds: &[f64], out: &mut Vec<GeomId>) {
+        let m = sim.model();
+        let travel = 2.0 * m.timestep();
+        let arm = travel * self.arm_speed(sim);
+        out.clear();
+        out.extend(
+            self.others
+                .iter()
+                .filter(|o| {
+                    let masks = m.geom_collision(o.geom);
+                    self.balls.iter().zip(speeds).all(|(b, &s)| {
+                        let gap = b.radius + CONTACT_GUARD + travel * s;
+                        !masks_touch(masks, m.geom_collision(b.geom))
+                            || apart_from(sim, &sim.geom_position(b.geom), gap, arm, std::iter::once(*o))
+                    })
+                })
+                .map(|o| o.geom),
+        );
     }
 
     /// Whether ball `i`, moving at `speed`, is apart from every moving geom

@@ -190,6 +190,9 @@ pub struct Scene {
     /// model's values as they were after this many changes
     /// ([`Simulation::model_changes`]).
     contact_reach: (u64, Option<contacts::ContactReach>),
+    /// The geoms the next step leaves out of the collision test (kept for
+    /// their allocation).
+    untouched: Vec<GeomId>,
     /// The model's own integrator, which a loose ball flies under.
     accurate_integrator: crate::mujoco::Integrator,
     /// Which balls are loose.
@@ -293,6 +296,7 @@ impl Scene {
             rack_is_tail,
             contact_stepping: Default::default(),
             contact_reach,
+            untouched: Vec::new(),
             accurate_integrator,
             looseness: Default::default(),
         })
@@ -325,6 +329,7 @@ impl Scene {
             rack_is_tail,
             contact_stepping,
             contact_reach,
+            untouched: _,
             accurate_integrator,
             looseness,
         } = other;
@@ -541,6 +546,35 @@ impl Scene {
         (rack_left_out || !self.rack_is_tail) && reach.apart(&self.sim, &speeds)
     }
 
+    /// The geoms the next step may leave out of the collision test, where
+    /// it runs ([`contacts::ContactReach::untouched`]).
+    pub fn geoms_left_out(&self) -> Vec<GeomId> {
+        let mut out = Vec::new();
+        if !self.collisions_left_out() {
+            self.untouched_into(&mut out);
+        }
+        out
+    }
+
+    /// Finds [`Self::geoms_left_out`] for a step that runs the test (not
+    /// `collisions_left_out`) in `self.untouched`.
+    fn place_untouched(&mut self, collisions_left_out: bool) {
+        let mut out = std::mem::take(&mut self.untouched);
+        out.clear();
+        if !collisions_left_out {
+            self.untouched_into(&mut out);
+        }
+        self.untouched = out;
+    }
+
+    fn untouched_into(&self, out: &mut Vec<GeomId>) {
+        let stepping = self.contact_stepping == contacts::ContactStepping::LeftOutWhileApart;
+        if let Some(reach) = self.current_contact_reach().filter(|_| stepping) {
+            let speeds: [f64; NUM_BALLS] = std::array::from_fn(|i| self.ball_speed(i));
+            reach.untouched(&self.sim, &speeds, out);
+        }
+    }
+
     /// Whether ball `i` is apart from the arm and the hand within the next
     /// step ([`contacts::ContactReach::apart_from_arm`]); `None` where the
     /// scene cannot tell (its masks let other geoms touch, or its frames or
@@ -700,9 +734,11 @@ impl Scene {
         }
         let fixed_tail = self.rack_left_out();
         let collisions = self.collisions_left_out_given(fixed_tail);
+        self.place_untouched(collisions);
         self.sim.step_leaving_out(crate::mujoco::LeftOut {
             fixed_tail,
             collisions,
+            geoms: &self.untouched,
         })?;
         for i in 0..NUM_BALLS {
             let speed = self.ball_speed(i);
