@@ -450,9 +450,10 @@ impl Simulation {
     }
 
     /// One step, timed, leaving out `tail` if given and the collision test
-    /// unless `collisions`; then the tail's bounds placed if they are not
-    /// known, and MuJoCo's warnings checked.
-    fn step_cut(&mut self, tail: Option<FixedTail>, collisions: bool, masked: bool) -> Result<()> {
+    /// unless `test_collisions`, with the masks of `step_masks` if
+    /// `masked`; then the tail's bounds placed if they are not known, and
+    /// MuJoCo's warnings checked.
+    fn step_cut(&mut self, tail: Option<FixedTail>, test_collisions: bool, masked: bool) -> Result<()> {
         self.ensure_valid()?;
         let (m, d) = (self.model.as_ptr(), self.data.as_ptr());
         let (nbody, ngeom) = match tail {
@@ -469,10 +470,10 @@ impl Simulation {
         // the masks, where given, hold one number a geom of the model and
         // live through the call.
         let code = unsafe {
-            if tail.is_none() && collisions && !masked {
+            if tail.is_none() && test_collisions && !masked {
                 sys::bp_step(m, d)
             } else {
-                let (nb, ng, c) = (nbody as i32, ngeom as i32, i32::from(collisions));
+                let (nb, ng, c) = (nbody as i32, ngeom as i32, i32::from(test_collisions));
                 sys::bp_step_leaving_out(m, d, nb, ng, c, contype, conaffinity)
             }
         };
