@@ -89,8 +89,9 @@ pub struct ContactReach {
     levers: Vec<(usize, f64)>,
 }
 
-/// Whether masks (contype, conaffinity) let two geoms touch.
-fn masks_touch((ta, aa): (i32, i32), (tb, ab): (i32, i32)) -> bool {
+/// Whether masks (contype, conaffinity) let two geoms touch, as MuJoCo
+/// pairs them.
+pub fn masks_touch((ta, aa): (i32, i32), (tb, ab): (i32, i32)) -> bool {
     ta & ab != 0 || tb & aa != 0
 }
 

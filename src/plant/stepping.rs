@@ -64,11 +64,10 @@ pub fn clear_of(rack: &Aabb, centre: &Vector3<f64>, radius: f64, speed: f64, dt:
 /// whether it is a ball's; a ball's masks change as it is held, never what
 /// it may touch.
 pub fn only_balls_reach(tail: &[(i32, i32)], moving: &[((i32, i32), bool)]) -> bool {
-    let touch = |(ta, aa): (i32, i32), (tb, ab): (i32, i32)| ta & ab != 0 || tb & aa != 0;
     moving
         .iter()
         .filter(|(_, ball)| !ball)
-        .all(|&(g, _)| tail.iter().all(|&t| !touch(g, t)))
+        .all(|&(g, _)| tail.iter().all(|&t| !super::contacts::masks_touch(g, t)))
 }
 
 /// How a [`super::Scene`] chooses its integrator each step.
