@@ -148,63 +148,63 @@ impl ContactReach {
         })
     }
 
-    /// Whether every ball is apart from all it may touch within the next
-    /// step, `speeds` being the balls' (centre plus surface from the spin,
-    /// m/s): then the collision test would find no contact.
-    pub fn apart(&self, sim: &Simulation, speeds: &[f64]) -> bool {
-        let m = sim.model();
-        let travel = 2.0 * m.timestep();
-        let arm = travel * self.arm_speed(sim);
-        (0..self.balls.len()).all(|i| {
-            let (ball, masks) = (&self.balls[i], m.geom_collision(self.balls[i].geom));
-            let centre = sim.geom_position(ball.geom);
-            let gap = ball.radius + CONTACT_GUARD + travel * speeds[i];
-            let from_balls = self.balls[i + 1..].iter().zip(&speeds[i + 1..]).all(|(b, &s)| {
-                !masks_touch(masks, m.geom_collision(b.geom))
-                    || (sim.geom_position(b.geom) - centre).norm() > gap + b.radius + travel * s
-            });
-            let touchable = self
-                .others
-                .iter()
-                .filter(|o| masks_touch(masks, m.geom_collision(o.geom)));
-            from_balls && apart_from(sim, &centre, gap, arm, touchable)
-        })
-    }
-
     /// Writes to `out` every geom other than the balls' that is apart from
-    /// each ball its masks let touch it within the next step: the collision
-    /// test may leave them out (the arm far from the balls, the table's legs
-    /// and the floor), and finds the same contacts.
-    pub fn untouched(&self, sim: &Simulation, speeds: &[f64], out: &mut Vec<GeomId>) {
+    /// each ball its masks let touch it within the next step, `speeds`
+    /// being the balls' (centre plus surface from the spin, m/s): the
+    /// collision test may leave those out (the arm far from the balls, the
+    /// table's legs and the floor) and finds the same contacts. Returns
+    /// whether every ball is apart from all it may touch, the other balls
+    /// too: then the test would find no contact at all.
+    pub fn untouched(&self, sim: &Simulation, speeds: &[f64], out: &mut Vec<GeomId>) -> bool {
         let m = sim.model();
-        let travel = 2.0 * m.timestep();
-        let arm = travel * self.arm_speed(sim);
+        let (travel, arm) = self.travel(sim);
+        let gap = |i: usize| gap(&self.balls[i], speeds[i], travel);
         out.clear();
         out.extend(
             self.others
                 .iter()
                 .filter(|o| {
                     let masks = m.geom_collision(o.geom);
-                    self.balls.iter().zip(speeds).all(|(b, &s)| {
-                        let gap = b.radius + CONTACT_GUARD + travel * s;
+                    self.balls.iter().enumerate().all(|(i, b)| {
                         !masks_touch(masks, m.geom_collision(b.geom))
-                            || apart_from(sim, &sim.geom_position(b.geom), gap, arm, std::iter::once(*o))
+                            || apart_from(sim, &sim.geom_position(b.geom), gap(i), arm, std::iter::once(*o))
                     })
                 })
                 .map(|o| o.geom),
         );
+        let balls_apart = (0..self.balls.len()).all(|i| {
+            let (ball, masks) = (&self.balls[i], m.geom_collision(self.balls[i].geom));
+            let centre = sim.geom_position(ball.geom);
+            (i + 1..self.balls.len()).all(|j| {
+                let b = &self.balls[j];
+                !masks_touch(masks, m.geom_collision(b.geom))
+                    || (sim.geom_position(b.geom) - centre).norm() > gap(i) + b.radius + travel * speeds[j]
+            })
+        });
+        balls_apart && out.len() == self.others.len()
     }
 
     /// Whether ball `i`, moving at `speed`, is apart from every moving geom
     /// but the balls' (the arm's and the hand's) within the next step,
     /// whatever its masks.
     pub fn apart_from_arm(&self, sim: &Simulation, i: usize, speed: f64) -> bool {
-        let travel = 2.0 * sim.model().timestep();
+        let (travel, arm) = self.travel(sim);
         let ball = &self.balls[i];
-        let gap = ball.radius + CONTACT_GUARD + travel * speed;
-        let arm = travel * self.arm_speed(sim);
         let moving = self.others.iter().filter(|o| o.moving);
-        apart_from(sim, &sim.geom_position(ball.geom), gap, arm, moving)
+        apart_from(
+            sim,
+            &sim.geom_position(ball.geom),
+            gap(ball, speed, travel),
+            arm,
+            moving,
+        )
+    }
+
+    /// The time the positions are checked over (two steps: s), and how far
+    /// the arm's points can travel in it (m).
+    fn travel(&self, sim: &Simulation) -> (f64, f64) {
+        let travel = 2.0 * sim.model().timestep();
+        (travel, travel * self.arm_speed(sim))
     }
 
     /// A bound on the speed of any point of the moving non-ball geoms.
@@ -215,6 +215,12 @@ impl ContactReach {
             .map(|&(dof, lever)| qvel[dof].abs() * lever)
             .sum()
     }
+}
+
+/// How far beyond its own surface a ball moving at `speed` must be from a
+/// geom over `travel` s: the guard and its travel.
+fn gap(ball: &Reach, speed: f64, travel: f64) -> f64 {
+    ball.radius + CONTACT_GUARD + travel * speed
 }
 
 /// Whether a sphere about `centre` of radius `gap` is apart from each of

@@ -528,51 +528,34 @@ impl Scene {
     }
 
     /// Whether the next step may leave the collision test out: every ball
-    /// apart from all it may touch ([`contacts::ContactReach::apart`]), and
-    /// clear of the rack where the rack is the model's tail.
+    /// apart from all it may touch ([`contacts::ContactReach::untouched`]),
+    /// and clear of the rack where the rack is the model's tail.
     pub fn collisions_left_out(&self) -> bool {
-        self.collisions_left_out_given(self.rack_left_out())
-    }
-
-    /// [`Self::collisions_left_out`] with the rack left out or not.
-    fn collisions_left_out_given(&self, rack_left_out: bool) -> bool {
-        let Some(reach) = self
-            .current_contact_reach()
-            .filter(|_| self.contact_stepping == contacts::ContactStepping::LeftOutWhileApart)
-        else {
-            return false;
-        };
-        let speeds: [f64; NUM_BALLS] = std::array::from_fn(|i| self.ball_speed(i));
-        (rack_left_out || !self.rack_is_tail) && reach.apart(&self.sim, &speeds)
+        self.plan_collisions(self.rack_left_out(), &mut Vec::new())
     }
 
     /// The geoms the next step may leave out of the collision test, where
     /// it runs ([`contacts::ContactReach::untouched`]).
     pub fn geoms_left_out(&self) -> Vec<GeomId> {
         let mut out = Vec::new();
-        if !self.collisions_left_out() {
-            self.untouched_into(&mut out);
+        if self.plan_collisions(self.rack_left_out(), &mut out) {
+            out.clear();
         }
         out
     }
 
-    /// Finds [`Self::geoms_left_out`] for a step that runs the test (not
-    /// `collisions_left_out`) in `self.untouched`.
-    fn place_untouched(&mut self, collisions_left_out: bool) {
-        let mut out = std::mem::take(&mut self.untouched);
+    /// What the next step leaves out of the collision test, the rack left
+    /// out or not: whether the whole test (returned), else the geoms in
+    /// `out`.
+    fn plan_collisions(&self, rack_left_out: bool, out: &mut Vec<GeomId>) -> bool {
         out.clear();
-        if !collisions_left_out {
-            self.untouched_into(&mut out);
-        }
-        self.untouched = out;
-    }
-
-    fn untouched_into(&self, out: &mut Vec<GeomId>) {
         let stepping = self.contact_stepping == contacts::ContactStepping::LeftOutWhileApart;
-        if let Some(reach) = self.current_contact_reach().filter(|_| stepping) {
-            let speeds: [f64; NUM_BALLS] = std::array::from_fn(|i| self.ball_speed(i));
-            reach.untouched(&self.sim, &speeds, out);
-        }
+        let Some(reach) = self.current_contact_reach().filter(|_| stepping) else {
+            return false;
+        };
+        let speeds: [f64; NUM_BALLS] = std::array::from_fn(|i| self.ball_speed(i));
+        let apart = reach.untouched(&self.sim, &speeds, out);
+        apart && (rack_left_out || !self.rack_is_tail)
     }
 
     /// Whether ball `i` is apart from the arm and the hand within the next
@@ -733,13 +716,15 @@ impl Scene {
             self.contact_reach = (self.sim.model_changes(), reach);
         }
         let fixed_tail = self.rack_left_out();
-        let collisions = self.collisions_left_out_given(fixed_tail);
-        self.place_untouched(collisions);
-        self.sim.step_leaving_out(crate::mujoco::LeftOut {
+        let mut untouched = std::mem::take(&mut self.untouched);
+        let collisions = self.plan_collisions(fixed_tail, &mut untouched);
+        let stepped = self.sim.step_leaving_out(crate::mujoco::LeftOut {
             fixed_tail,
             collisions,
-            geoms: &self.untouched,
-        })?;
+            geoms: &untouched,
+        });
+        self.untouched = untouched;
+        stepped?;
         for i in 0..NUM_BALLS {
             let speed = self.ball_speed(i);
             self.looseness[i].update(held == Some(i), speed);
