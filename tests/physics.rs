@@ -420,7 +420,7 @@ fn a_step_short_of_contacts_or_constraint_rows_is_an_error() {
 /// What one step of [`step_beside_the_whole_scene_under`] left out, and
 /// what the whole step found.
 #[derive(Debug, Clone, Copy)]
-struct LeftOut {
+struct StepRecord {
     rack: bool,
     collisions: bool,
     /// The geoms left out of the test where it ran.
@@ -439,7 +439,7 @@ fn step_beside_the_whole_scene_under(
     scene: &mut Scene,
     steps: usize,
     command: &dyn Fn(usize) -> beerpong::io::Command,
-) -> Vec<LeftOut> {
+) -> Vec<StepRecord> {
     use beerpong::plant::contacts::ContactStepping;
     use beerpong::plant::stepping::RackStepping;
     let mut whole = scene.try_clone().unwrap();
@@ -465,7 +465,7 @@ fn step_beside_the_whole_scene_under(
         assert!(bits(scene) == bits(&whole), "the states part at step {k}");
         let contact = whole.sim.ncon() > 0;
         assert!(!(collisions && contact), "step {k} left out a contact");
-        left_out.push(LeftOut {
+        left_out.push(StepRecord {
             rack,
             collisions,
             geoms,
@@ -551,7 +551,7 @@ fn an_imagined_swing_leaves_the_collision_test_out_while_nothing_can_touch_the_b
         };
         let left_out = step_beside_the_whole_scene_under(&mut scene, 1500, &swing);
         assert_eq!(scene.held_ball(), None, "{kind:?}: the hand let go");
-        let (held, free): (Vec<LeftOut>, Vec<LeftOut>) = left_out.iter().partition(|l| l.held);
+        let (held, free): (Vec<StepRecord>, Vec<StepRecord>) = left_out.iter().partition(|l| l.held);
         assert!(held.len() >= 150, "{kind:?}: held for {} steps", held.len());
         assert!(
             held.iter().all(|l| l.collisions),
