@@ -11,6 +11,8 @@
 #    sweep runs alone while the other worker idles, half an episode's time
 #    on average, which a short sweep feels and a long one does not (print
 #    both: the first 2 x EPISODES of each are timed too);
+#    Its lines split out the camera's images (`imaging_s`: rendering and
+#    the sensor's noise, on the CPU here), the floor under the overhead;
 #  - the wall time an episode on one core: the same `sweep --jobs 1` of
 #    2 x EPISODES pinned to one core (`taskset`), so that Mesa's
 #    rasterising threads share it too;
@@ -63,6 +65,14 @@ over = [l["wall_time_s"] / l["world_step_s"] for l in lines]
 wall = [l["wall_time_s"] for l in lines]
 print(f"sweep --jobs 1, {len(lines)} realistic episodes in one process: wall {statistics.median(wall):.2f} s an episode "
       f"(median), brain overhead median {statistics.median(over):.2f}x (range {min(over):.2f}-{max(over):.2f}); goal <= 1.3x")
+imaged = [l for l in lines if l.get("imaging_s") is not None]
+if imaged:
+    # The camera's images are rendered on the CPU (llvmpipe) and counted
+    # in the overhead: the floor a brain that thinks in no time would reach.
+    med = lambda xs: statistics.median(xs)
+    print(f"  of it the camera's images: {1e3 * med([l['imaging_s'] for l in imaged]):.0f} ms an episode (median); "
+          f"(world stepping + images) / world stepping {med([1 + l['imaging_s'] / l['world_step_s'] for l in imaged]):.2f}x, "
+          f"the rest of the brain {med([(l['wall_time_s'] - l['imaging_s']) / l['world_step_s'] - 1 for l in imaged]):.2f}x of it")
 one = [l["wall_time_s"] for l in map(json.loads, open(sys.argv[4])) if l.get("world_step_s")]
 print(f"sweep --jobs 1 on one core (taskset -c 0), {len(one)} episodes: wall {statistics.median(one):.2f} s an episode "
       f"(median; goal <= 0.6 s)")

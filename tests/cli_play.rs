@@ -193,6 +193,13 @@ fn sweep_shards_merge_into_one_summary() {
         // The world's own stepping is part of the episode's wall time.
         let world = l["world_step_s"].as_f64().unwrap();
         assert!(world > 0.0 && world < l["wall_time_s"].as_f64().unwrap(), "{l}");
+        // So are the camera's images (the look and the calibration's),
+        // which are not the world's stepping.
+        let imaging = l["imaging_s"].as_f64().unwrap();
+        assert!(
+            imaging > 0.0 && world + imaging < l["wall_time_s"].as_f64().unwrap(),
+            "{l}"
+        );
     }
     let out = beerpong(&["summarize", a.to_str().unwrap(), b.to_str().unwrap(), "--json"]);
     assert!(out.status.success());

@@ -61,6 +61,10 @@ pub struct PlayReport {
     /// Wall time the world spent stepping (physics and sensors, no brain):
     /// `wall_time_s / world_step_s` is the brain's overhead.
     pub world_step_s: f64,
+    /// Wall time the world's camera spent making the images the brain
+    /// asked for (rendering and noise: part of the brain's overhead, the
+    /// share a GPU or a real camera would take).
+    pub imaging_s: f64,
     /// The robot's time (simulated s) from its look at the table to the
     /// release, by phase; and before it, the latency test and calibration.
     pub cycle_s: Option<Cycle>,
@@ -187,6 +191,7 @@ pub fn play(
     let wall = Instant::now();
     let step0 = crate::mujoco::step_seconds_on_this_thread();
     let world_step0 = world.stepping_seconds();
+    let imaging0 = world.imaging_seconds();
     world.set_up(seed)?;
     let mut watched = Watched::new(world, recorder);
     let log = brain.run(&mut watched, Goal::Throw { cup: target })?;
@@ -216,6 +221,7 @@ pub fn play(
         wall_time_s: elapsed,
         step_share: (crate::mujoco::step_seconds_on_this_thread() - step0) / elapsed,
         world_step_s: world.stepping_seconds() - world_step0,
+        imaging_s: world.imaging_seconds() - imaging0,
         cycle_s: log
             .release_time
             .and_then(|t| Cycle::pick_to_release(&log.timeline, t)),

@@ -49,6 +49,10 @@ pub struct EpisodeLine {
     /// recorded): `wall_time_s / world_step_s` is the brain's overhead.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub world_step_s: Option<f64>,
+    /// Wall time (s) the episode's camera spent imaging
+    /// ([`PlayReport::imaging_s`]; absent in lines written before it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub imaging_s: Option<f64>,
     /// The plan's imagined swings ([`PlayReport::rollouts`]; absent in
     /// lines written before it was recorded).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -82,6 +86,7 @@ impl EpisodeLine {
             sim_time_s: Some(r.sim_time_s),
             step_share: Some(r.step_share),
             world_step_s: Some(r.world_step_s),
+            imaging_s: Some(r.imaging_s),
             rollouts: Some(r.rollouts),
             error: None,
             world: r.world.clone(),
@@ -228,6 +233,7 @@ pub fn run(
                 sim_time_s: None,
                 step_share: None,
                 world_step_s: None,
+                imaging_s: None,
                 rollouts: None,
                 error: Some(e.to_string()),
                 world: world.drawn().cloned(),
@@ -374,6 +380,7 @@ mod tests {
             sim_time_s: Some(4.0),
             step_share: Some(0.5),
             world_step_s: Some(0.6),
+            imaging_s: Some(0.1),
             rollouts: Some(7),
             error: None,
             world: None,

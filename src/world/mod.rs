@@ -95,6 +95,9 @@ pub struct World {
     time_limit_s: f64,
     /// Wall time spent stepping (the world's physics and sensors, no brain).
     stepping: std::time::Duration,
+    /// Wall time its camera spent making the images asked for (rendering
+    /// and the sensor's noise).
+    imaging: std::time::Duration,
 }
 
 impl std::fmt::Debug for World {
@@ -128,6 +131,7 @@ impl World {
             sensors,
             time_limit_s: EPISODE_LIMIT_S,
             stepping: std::time::Duration::ZERO,
+            imaging: std::time::Duration::ZERO,
         }
     }
 
@@ -176,6 +180,14 @@ impl World {
         self.stepping.as_secs_f64()
     }
 
+    /// Wall time (s) this world's camera has spent making the images a
+    /// brain asked for (rendering them and the sensor's noise) since it was
+    /// made: the world's side of the brain's looks, which a real camera
+    /// makes in hardware and this one on the CPU (llvmpipe).
+    pub fn imaging_seconds(&self) -> f64 {
+        self.imaging.as_secs_f64()
+    }
+
     /// The ball the hand holds, if any (ground truth).
     pub fn held_ball(&self) -> Option<usize> {
         self.scene.held_ball()
@@ -214,6 +226,7 @@ impl Body for World {
                 what: "this world (made without with_camera)",
             });
         };
+        let start = std::time::Instant::now();
         let overhead = self.scene.ids.overhead;
         let view = View::Fixed(overhead);
         let (mut image, _) = renderer.render_window(&self.scene.sim, view, (width, height), window, false)?;
@@ -224,6 +237,7 @@ impl Body for World {
             s.image_brightness,
             &mut s.image_rng,
         );
+        self.imaging += start.elapsed();
         Ok(image)
     }
 }
