@@ -13,14 +13,15 @@
        rows that was 2.9 MB of each of an episode's five. -->
   <size nconmax="100" njmax="200"/>
   <visual>
-    <!-- The offscreen buffer is as large as the frames rendered (640 x 480,
-         the camera's and the video's); larger images (the calibration's
-         1280 x 960) are rendered in windows of it. -->
-    <global offwidth="640" offheight="480" fovy="45"/>
+    <!-- The offscreen buffer holds the frames rendered (640 x 480, the
+         camera's and the video's) at 2 x 2 samples a pixel (the renderer's
+         SUPERSAMPLING averages them, in place of multisampling); larger
+         images (the calibration's 1280 x 960) are rendered in windows of it. -->
+    <global offwidth="1280" offheight="960" fovy="45"/>
     <!-- No light casts a shadow (the ring light at the lens leaves none to
          see), so no shadow map: MuJoCo's default 4096^2 depth texture cost
          65 MB of each process. -->
-    <quality shadowsize="0" offsamples="4"/>
+    <quality shadowsize="0" offsamples="0"/>
     <map znear="0.01" zfar="20"/>
     <headlight ambient="0.3 0.3 0.3" diffuse="0.15 0.15 0.15" specular="0.02 0.02 0.02"/>
   </visual>

@@ -328,9 +328,12 @@ fn a_called_cup_is_thrown_at_and_calling_it_again_once_gone_is_an_error() {
 /// A thrown ball that comes back off a rim may still roll on the robot's
 /// side when the robot looks, and the ball boy puts it back elsewhere once
 /// it lies still (at a0bbba2, game 76 of the ping-pong row swung an empty
-/// hand so). In this game (ping-pong, realistic world, the row's game 76
-/// seed) the first throw bounces back: the robot sees the balls move
-/// between two looks and looks again, and every throw throws a ball.
+/// hand so). In this game (ping-pong, realistic world, the row's game 19
+/// seed; game 76's until the camera's images changed in session 32, which
+/// moved its first throw) the first throw bounces back: the robot sees the
+/// balls move between two looks and looks again, and every throw throws a
+/// ball. (`sweep --games 120 --max-throws 2 --ball pingpong --table seed
+/// --rack ten --world realistic` finds two such games: 19 and 115.)
 #[test]
 fn a_ball_still_rolling_is_waited_for_and_every_throw_throws_a_ball() {
     let layout = Layout::new(Table::Seed, Rack::Ten);
@@ -340,7 +343,7 @@ fn a_ball_still_rolling_is_waited_for_and_every_throw_throws_a_ball() {
         .with_camera()
         .unwrap();
     let mut brain = player(BallKind::Pingpong, layout, Planner::Model).unwrap();
-    let seed = 2964889177012845576;
+    let seed = 15571913878924461484;
     let r = game::game(
         &mut world,
         brain.as_mut(),

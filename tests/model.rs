@@ -139,8 +139,10 @@ fn balls_cups_cameras_and_weld_are_as_specified() {
     }
     assert!(!m.equality_active(seed.ids.grasp));
     let (w, h) = m.offscreen_size();
-    // As large as the frames rendered (larger images are tiled).
-    assert_eq!((w, h), (640, 480));
+    // As large as the frames rendered at the renderer's samples a pixel
+    // (larger images are tiled).
+    let k = beerpong::mujoco::SUPERSAMPLING;
+    assert_eq!((w, h), (640 * k, 480 * k));
     // The overhead camera looks straight down.
     let (_, cam) = seed.sim.camera_frame(seed.ids.overhead);
     assert!((cam.column(2) - Vector3::z()).norm() < 1e-9);

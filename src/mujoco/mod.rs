@@ -42,7 +42,7 @@ pub use aabb::Aabb;
 pub use gl::{GlBackend, GlContext};
 pub use ids::{ActuatorId, BodyId, CameraId, ElementId, EqualityId, GeomId, JointId, SiteId};
 pub use model::{Cone, EqualityKind, FixedTail, Integrator, JointKind, Model, Options};
-pub use render::{DepthImage, Renderer, View, Window};
+pub use render::{DepthImage, Renderer, SUPERSAMPLING, View, Window};
 pub use simulation::{LeftOut, ModelValues, Simulation, Warning, step_seconds_on_this_thread};
 pub use vfs::Vfs;
 

@@ -85,6 +85,15 @@ impl Window {
 /// bound on what a typo in a size can allocate.
 pub const MAX_IMAGE_SIDE: u32 = 16384;
 
+/// Samples along each side of a pixel: a frame is drawn at this multiple
+/// of its size and each pixel is the mean of its square of samples, as a
+/// sensor's pixel integrates the light over its area. Four samples a
+/// pixel, as the 4x multisampling it replaces, but each shaded and
+/// without multisampling, which llvmpipe pays for per triangle and per
+/// sample: a calibration window costs half as much, the 640 x 480 look
+/// 0.5x (`benches/render_fps.sh`).
+pub const SUPERSAMPLING: u32 = 2;
+
 /// Owns MuJoCo's visual scene, options and rendering context (and the GL
 /// context they live in). Dropping it frees them in order, with the GL
 /// context current.
@@ -97,7 +106,9 @@ pub struct Renderer {
     option: Box<sys::mjvOption>,
     context: Box<sys::mjrContext>,
     gl: GlContext,
-    /// Size of the offscreen framebuffer (from the model's `<visual><global>`).
+    /// The largest window drawn at once, in image pixels: the offscreen
+    /// framebuffer (from the model's `<visual><global>`) over
+    /// [`SUPERSAMPLING`].
     max_size: (u32, u32),
     /// Fingerprint of the model the context was made for.
     layout: (usize, usize, usize),
@@ -148,7 +159,11 @@ impl Renderer {
             }
             return Err(e);
         }
-        let max_size = (context.offWidth.max(0) as u32, context.offHeight.max(0) as u32);
+        let k = SUPERSAMPLING;
+        let max_size = (
+            context.offWidth.max(0) as u32 / k,
+            context.offHeight.max(0) as u32 / k,
+        );
         if max_size.0 == 0 || max_size.1 == 0 {
             return Err(Error::Mujoco {
                 call: "mjr_makeContext",
@@ -184,7 +199,8 @@ impl Renderer {
         &self.gl.description
     }
 
-    /// Size of the offscreen buffer: larger images are rendered in tiles.
+    /// The largest window drawn at once (the offscreen buffer over
+    /// [`SUPERSAMPLING`]): larger images are rendered in tiles.
     pub fn max_size(&self) -> (u32, u32) {
         self.max_size
     }
@@ -290,14 +306,16 @@ impl Renderer {
                 max_height: mh,
             });
         }
-        if !window.fits(full.0, full.1) || full.0 > i32::MAX as u32 || full.1 > i32::MAX as u32 {
+        let most = i32::MAX as u32 / SUPERSAMPLING;
+        if !window.fits(full.0, full.1) || full.0 > most || full.1 > most {
             return Err(Error::ImageWindow {
                 window: [window.x, window.y, width, height],
                 full: [full.0, full.1],
             });
         }
         self.gl.make_current()?;
-        let (w, h) = (width as usize, height as usize);
+        let k = SUPERSAMPLING;
+        let (w, h) = ((width * k) as usize, (height * k) as usize);
         let mut rgb = vec![0u8; w * h * 3];
         let mut depth = if with_depth { vec![0f32; w * h] } else { Vec::new() };
         let depth_ptr = if with_depth {
@@ -307,9 +325,10 @@ impl Renderer {
         };
         // SAFETY: model, data, options, camera, scene and context are valid
         // and made for this model (layout checked above); the GL context is
-        // current; the window fits the offscreen buffer and the full image
-        // (checked above); the pixel buffers hold w*h*3 bytes and w*h floats.
-        // mjv_updateScene takes mjData* but only reads it.
+        // current; the window, scaled by SUPERSAMPLING, fits the offscreen
+        // buffer and the scaled full image (checked above, and max_size is
+        // the buffer over SUPERSAMPLING); the pixel buffers hold w*h*3 bytes
+        // and w*h floats. mjv_updateScene takes mjData* but only reads it.
         let code = unsafe {
             sys::bp_render_offscreen(
                 m.as_ptr(),
@@ -318,42 +337,74 @@ impl Renderer {
                 &mut cam,
                 self.scene.as_mut(),
                 self.context.as_mut(),
-                full.0 as i32,
-                full.1 as i32,
-                window.x as i32,
-                window.y as i32,
-                width as i32,
-                height as i32,
+                (full.0 * k) as i32,
+                (full.1 * k) as i32,
+                (window.x * k) as i32,
+                (window.y * k) as i32,
+                w as i32,
+                h as i32,
                 i32::from(self.pruning),
                 rgb.as_mut_ptr(),
                 depth_ptr,
             )
         };
         check("mjr_render", code)?;
-        // OpenGL's rows run bottom-up; images run top-down.
-        let mut flipped = vec![0u8; rgb.len()];
-        for (dst, src) in flipped.chunks_exact_mut(w * 3).zip(rgb.chunks_exact(w * 3).rev()) {
-            dst.copy_from_slice(src);
-        }
-        let image = RgbImage::from_raw(width, height, flipped).ok_or_else(|| Error::Mujoco {
-            call: "mjr_readPixels",
-            message: "pixel buffer size mismatch".into(),
+        let image = RgbImage::from_raw(width, height, pixel_means(&rgb, w, k as usize)).ok_or_else(|| {
+            Error::Mujoco {
+                call: "mjr_readPixels",
+                message: "pixel buffer size mismatch".into(),
+            }
         })?;
         let depth_image = if with_depth {
             let (near, far) = self.depth_range;
-            let mut out = vec![0f32; w * h];
-            for (dst, src) in out.chunks_exact_mut(w).zip(depth.chunks_exact(w).rev()) {
-                for (d, &z) in dst.iter_mut().zip(src) {
-                    // Invert the perspective depth mapping of [near, far] to metres.
-                    *d = (near / (1.0 - z as f64 * (1.0 - near / far))) as f32;
-                }
-            }
+            let out = pixel_samples(&depth, w, k as usize)
+                // Invert the perspective depth mapping of [near, far] to metres.
+                .map(|z| (near / (1.0 - z as f64 * (1.0 - near / far))) as f32)
+                .collect();
             DepthImage::from_raw(width, height, out)
         } else {
             None
         };
         Ok((image, depth_image))
     }
+}
+
+/// The image of an RGB frame drawn `k` times its size (`w` samples a row,
+/// OpenGL's rows bottom-up): each pixel the rounded mean of its `k` x `k`
+/// samples, rows top-down.
+fn pixel_means(rgb: &[u8], w: usize, k: usize) -> Vec<u8> {
+    let (cols, rows) = (w / k, rgb.len() / (3 * w * k));
+    let mut out = vec![0u8; cols * rows * 3];
+    let mut sums = vec![0u32; cols * 3];
+    let (n, half) = ((k * k) as u32, (k * k / 2) as u32);
+    for (dst, band) in out
+        .chunks_exact_mut(cols * 3)
+        .zip(rgb.chunks_exact(3 * w * k).rev())
+    {
+        sums.fill(0);
+        for row in band.chunks_exact(3 * w) {
+            for (s, px) in sums.chunks_exact_mut(3).zip(row.chunks_exact(3 * k)) {
+                for sample in px.chunks_exact(3) {
+                    s[0] += u32::from(sample[0]);
+                    s[1] += u32::from(sample[1]);
+                    s[2] += u32::from(sample[2]);
+                }
+            }
+        }
+        for (d, s) in dst.iter_mut().zip(&sums) {
+            *d = ((s + half) / n) as u8;
+        }
+    }
+    out
+}
+
+/// The depth of each pixel of a depth frame drawn `k` times its size: its
+/// first sample (a depth is not averaged across an edge), rows top-down.
+fn pixel_samples(depth: &[f32], w: usize, k: usize) -> impl Iterator<Item = f32> + '_ {
+    depth
+        .chunks_exact(w * k)
+        .rev()
+        .flat_map(move |band| band[(k - 1) * w..].iter().step_by(k).copied())
 }
 
 /// MuJoCo's camera for a view (checked: a camera of `m`, a finite free view
