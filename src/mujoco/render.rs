@@ -88,10 +88,10 @@ pub const MAX_IMAGE_SIDE: u32 = 16384;
 /// Samples along each side of a pixel: a frame is drawn at this multiple
 /// of its size and each pixel is the mean of its square of samples, as a
 /// sensor's pixel integrates the light over its area. Four samples a
-/// pixel, as the 4x multisampling it replaces, but each shaded and
-/// without multisampling, which llvmpipe pays for per triangle and per
-/// sample: a calibration window costs half as much, the 640 x 480 look
-/// 0.5x (`benches/render_fps.sh`).
+/// pixel, as the 4x multisampling it replaces (session 32), each of them
+/// shaded, and without the multisampling that llvmpipe pays for per
+/// triangle and per sample: a calibration window and the 640 x 480 look
+/// cost half as much (README, "Wall time and memory").
 pub const SUPERSAMPLING: u32 = 2;
 
 /// Owns MuJoCo's visual scene, options and rendering context (and the GL
@@ -453,5 +453,42 @@ impl Drop for Renderer {
             sys::mjr_freeContext(self.context.as_mut());
             sys::mjv_freeScene(self.scene.as_mut());
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 4 x 2 frame of samples (bottom-up rows, one value a pixel's
+    /// channels) for a 2 x 1 image.
+    fn frame(rows: [[u8; 4]; 2]) -> Vec<u8> {
+        rows.iter().flatten().flat_map(|&v| [v, v, 255 - v]).collect()
+    }
+
+    #[test]
+    fn a_pixel_is_the_rounded_mean_of_its_samples() {
+        let means = pixel_means(&frame([[0, 1, 10, 20], [1, 1, 30, 41]]), 4, 2);
+        // (0+1+1+1)/4 = 0.75 -> 1; (10+20+30+41)/4 = 25.25 -> 25; and the
+        // third channel 255 - v: 254.25 -> 254, 229.75 -> 230.
+        assert_eq!(means, vec![1, 1, 254, 25, 25, 230]);
+    }
+
+    #[test]
+    fn rows_come_out_top_down_and_a_depth_takes_its_first_sample() {
+        // Two bands of 2 x 2 samples, bottom-up: the image's bottom pixel
+        // comes from the first band.
+        let rgb: Vec<u8> = [[10u8; 2], [10; 2], [200; 2], [200; 2]]
+            .iter()
+            .flatten()
+            .flat_map(|&v| [v; 3])
+            .collect();
+        assert_eq!(pixel_means(&rgb, 2, 2), vec![200, 200, 200, 10, 10, 10]);
+        // Rows bottom-up: the top-left sample of each pixel is the last row
+        // of its band, its first column.
+        let depth = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0];
+        assert_eq!(pixel_samples(&depth, 2, 2).collect::<Vec<_>>(), vec![7.0, 3.0]);
+        let one = pixel_samples(&depth, 2, 1).collect::<Vec<_>>();
+        assert_eq!(one, vec![7.0, 8.0, 5.0, 6.0, 3.0, 4.0, 1.0, 2.0]);
     }
 }
