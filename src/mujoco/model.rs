@@ -324,6 +324,11 @@ fn row<T>(table: &[T], i: usize, width: usize) -> &[T] {
     &table[width * i..width * (i + 1)]
 }
 
+/// Row `i` of a table of `N`-wide rows, as an array.
+fn fixed_row<const N: usize>(table: &[f64], i: usize) -> [f64; N] {
+    std::array::from_fn(|k| table[N * i + k])
+}
+
 fn pair(table: &[f64], i: usize) -> (f64, f64) {
     (table[2 * i], table[2 * i + 1])
 }
@@ -701,8 +706,7 @@ impl Model {
     }
     /// Principal moments of inertia of a body.
     pub fn body_inertia(&self, b: BodyId) -> [f64; 3] {
-        let s = row(self.arrays().body_inertia(), b.index(), 3);
-        [s[0], s[1], s[2]]
+        fixed_row(self.arrays().body_inertia(), b.index())
     }
     /// The bodies of the kinematic trees that have no degree of freedom:
     /// fixed to the world, they never move.
@@ -757,8 +761,7 @@ impl Model {
 
     /// Geom size parameters.
     pub fn geom_size(&self, g: GeomId) -> [f64; 3] {
-        let s = row(self.arrays().geom_size(), g.index(), 3);
-        [s[0], s[1], s[2]]
+        fixed_row(self.arrays().geom_size(), g.index())
     }
     pub fn geom_body(&self, g: GeomId) -> BodyId {
         BodyId::from_index(self.arrays().geom_bodyid()[g.index()] as usize)
@@ -795,21 +798,19 @@ impl Model {
 
     /// A geom's position in its body's frame.
     pub fn geom_offset(&self, g: GeomId) -> [f64; 3] {
-        let s = row(self.arrays().geom_pos(), g.index(), 3);
-        [s[0], s[1], s[2]]
+        fixed_row(self.arrays().geom_pos(), g.index())
     }
     /// A site's position in its body's frame.
     pub fn site_offset(&self, s: SiteId) -> [f64; 3] {
-        let r = row(self.arrays().site_pos(), s.index(), 3);
-        [r[0], r[1], r[2]]
+        fixed_row(self.arrays().site_pos(), s.index())
     }
     /// A camera's position and orientation (w, x, y, z) in its body's frame.
     pub fn camera_mount(&self, c: CameraId) -> ([f64; 3], [f64; 4]) {
-        let (p, q) = (
-            row(self.arrays().cam_pos(), c.index(), 3),
-            row(self.arrays().cam_quat(), c.index(), 4),
-        );
-        ([p[0], p[1], p[2]], [q[0], q[1], q[2], q[3]])
+        let a = self.arrays();
+        (
+            fixed_row(a.cam_pos(), c.index()),
+            fixed_row(a.cam_quat(), c.index()),
+        )
     }
 
     /// Equality constraint kind (`None` only for a code MuJoCo does not define).
@@ -916,14 +917,12 @@ impl Model {
 
     /// A body's frame origin in its parent's frame.
     pub fn body_offset(&self, b: BodyId) -> [f64; 3] {
-        let p = row(self.arrays().body_pos(), b.index(), 3);
-        [p[0], p[1], p[2]]
+        fixed_row(self.arrays().body_pos(), b.index())
     }
 
     /// A joint's anchor in its body's frame.
     pub fn joint_offset(&self, j: JointId) -> [f64; 3] {
-        let p = row(self.arrays().jnt_pos(), j.index(), 3);
-        [p[0], p[1], p[2]]
+        fixed_row(self.arrays().jnt_pos(), j.index())
     }
 
     /// Whether two models have the same sizes (every size field of
